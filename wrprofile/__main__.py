@@ -1,0 +1,6 @@
+"""``python -m wrprofile``."""
+import sys
+
+from wrprofile.cli import main
+
+sys.exit(main())

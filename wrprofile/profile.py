@@ -1,0 +1,415 @@
+"""The validated, immutable :class:`Profile` and its smooth curve.
+
+A profile is a wheel or rail cross-section in the **canonical frame** of
+``docs/conventions.md`` (``../shared/spec/methods.md`` §1.1):
+
+* wheel (described as a right-hand wheel): ``y`` [mm] lateral, 0 at the taping line,
+  positive towards the field side, flange at negative ``y``, flange back at ``y = -70``;
+  ``z`` [mm] radial, positive downwards (towards a larger radius), ``r = r0 + z``;
+* rail (described as a right-hand upright rail): ``y`` [mm] from the head centre line,
+  positive towards the field side (gauge face at negative ``y``); ``z`` [mm] positive
+  downwards, 0 at the top of the head.
+
+Points run along the curve from the flange back (wheel) or the gauge side (rail)
+towards the field side.  A left-hand profile is stored in the same canonical
+(right-hand) description; its ``side`` only records where it is used.  The wheelset
+assembly mirrors it (``y -> -y``) into the track frame.
+
+The smooth curve is parametrised by arc length ``s`` (chord length of the points), so
+fold-backs (a flange back that overhangs) are allowed.  Its two coordinate functions
+``y(s)`` and ``z(s)`` are
+
+* interpolating cubic splines for analytic (standard) profiles, which are sampled
+  densely from their exact definition; and
+* cubic smoothing splines (``scipy.interpolate.make_smoothing_spline``) for measured
+  profiles, with the smoothing strength chosen by **generalised cross-validation**
+  (Craven & Wahba 1979) independently for ``y(s)`` and ``z(s)`` unless given
+  explicitly (``smoothing=``).  The chosen value is reported in the provenance.
+
+Over the *running band* (the longest stretch of the curve on which ``y`` increases) the
+profile is also a graph ``z(y)``; ``z_at``, ``slope`` and ``curvature`` evaluate it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+from scipy.interpolate import CubicSpline, make_smoothing_spline
+
+from wrprofile.errors import ProfileError, UnitError
+
+__all__ = [
+    "Kind",
+    "Side",
+    "Provenance",
+    "Profile",
+    "KINDS",
+    "SIDES",
+    "MIN_POINTS",
+]
+
+Kind = Literal["wheel", "rail"]
+Side = Literal["right", "left"]
+KINDS: tuple[str, ...] = ("wheel", "rail")
+SIDES: tuple[str, ...] = ("right", "left")
+
+#: Fewest points a profile may have.
+MIN_POINTS = 10
+#: Two consecutive points closer than this are "repeated" [mm].
+REPEAT_TOL = 1e-6
+#: Consecutive segments turning by more than this are a zig-zag [deg].
+ZIGZAG_ANGLE_DEG = 150.0
+#: Admissible overall size of a profile in millimetres (CONTACT's 5-500 mm check,
+#: ``../shared/spec/profiles.md`` §5.7 (iv)) [mm].
+SIZE_RANGE_MM = (5.0, 500.0)
+#: Arc-length step of the dense table behind ``z(y)`` [mm].
+_DENSE_DS = 0.01
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """Where a profile came from and what was done to it.
+
+    Parameters
+    ----------
+    source : str
+        Citation of the definition or description of the data (standard clause,
+        file comment, ...).
+    file : str or None
+        Path of the file it was read from.
+    format : str or None
+        File format name (``"csv"``, ``"miniprof"``, ``"simpack"``, ...).
+    steps : tuple of str
+        Every conversion applied on the way to the canonical frame, in order.
+    """
+
+    source: str = ""
+    file: str | None = None
+    format: str | None = None
+    steps: tuple[str, ...] = ()
+
+    def with_step(self, *steps: str) -> "Provenance":
+        """Return a copy with ``steps`` appended."""
+        return replace(self, steps=self.steps + tuple(steps))
+
+    def label(self) -> str:
+        """Short human label: the file name or the source."""
+        return self.file or self.source or "<profile>"
+
+
+def _frozen(a) -> np.ndarray:
+    arr = np.array(a, dtype=float, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Profile:
+    """A wheel or rail profile in the canonical frame, validated on construction.
+
+    Parameters
+    ----------
+    name : str
+        Profile name (``"S1002"``, ``"60E1"``, the file stem for measured data).
+    y, z : array_like
+        Point coordinates in the canonical frame [mm], ordered along the curve from the
+        flange back (wheel) or gauge side (rail) to the field side.
+    kind : {"wheel", "rail"}
+    side : {"right", "left"}
+        Where the profile is used; the coordinates are the canonical (right-hand)
+        description in either case.
+    provenance : Provenance
+        Source and every conversion applied.
+    smoothing : float or None
+        Smoothing-spline parameter ``lam`` of ``make_smoothing_spline`` for both
+        coordinate functions; ``None`` chooses it by generalised cross-validation
+        (measured data) or interpolates (analytic profiles); ``0`` interpolates.
+    analytic : bool
+        True for points sampled from an exact definition (standards); such profiles
+        are interpolated, never smoothed.
+
+    Raises
+    ------
+    ProfileError
+        Non-finite values, fewer than ``MIN_POINTS`` points, repeated or zig-zag
+        points, a self-intersecting curve, or reversed point order.
+    UnitError
+        An overall size outside 5-500 mm (metres given for millimetres).
+    """
+
+    name: str
+    y: np.ndarray
+    z: np.ndarray
+    kind: Kind = "wheel"
+    side: Side = "right"
+    provenance: Provenance = field(default_factory=Provenance)
+    smoothing: float | None = None
+    analytic: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "y", _frozen(self.y))
+        object.__setattr__(self, "z", _frozen(self.z))
+        _validate_points(self.y, self.z, self.kind, self.side, self.label)
+        if self.smoothing is not None and not (np.isfinite(self.smoothing) and self.smoothing >= 0):
+            raise ProfileError(
+                f"{self.label}: smoothing must be a non-negative number or None (automatic), got {self.smoothing!r}"
+            )
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def label(self) -> str:
+        """Name and file, for messages."""
+        f = self.provenance.file
+        return f"{self.name} ({f})" if f and f != self.name else self.name
+
+    @property
+    def n_points(self) -> int:
+        """Number of points."""
+        return int(self.y.size)
+
+    def __repr__(self) -> str:
+        return (
+            f"Profile({self.name!r}, kind={self.kind!r}, side={self.side!r}, n_points={self.n_points}, "
+            f"y=[{self.y.min():.3f}, {self.y.max():.3f}] mm)"
+        )
+
+    def with_side(self, side: Side) -> "Profile":
+        """The same canonical profile used on the other side (no coordinate change)."""
+        if side not in SIDES:
+            raise ProfileError(f"side must be one of {SIDES}, got {side!r}")
+        return replace(self, side=side)
+
+    def with_points(self, y, z, *steps: str, name: str | None = None) -> "Profile":
+        """A new profile with other points and ``steps`` added to the provenance."""
+        return replace(
+            self, y=y, z=z, name=name or self.name, provenance=self.provenance.with_step(*steps)
+        )
+
+    def translated(self, dy: float = 0.0, dz: float = 0.0) -> "Profile":
+        """The profile shifted by ``(dy, dz)`` [mm] (recorded in the provenance)."""
+        return self.with_points(self.y + dy, self.z + dz, f"translated by dy={dy:+.6g} mm, dz={dz:+.6g} mm")
+
+    def rotated(self, angle: float, *, centre: tuple[float, float] = (0.0, 0.0), step: str | None = None) -> "Profile":
+        """The profile rotated by ``angle`` [rad] about ``centre`` [mm].
+
+        Positive ``angle`` maps ``(y, z)`` to ``(y cos a + z sin a, -y sin a + z cos a)``
+        about the centre: for a right rail in the canonical frame this leans the head
+        towards the track centre (``methods.md`` §1.3).
+        """
+        c, s = math.cos(angle), math.sin(angle)
+        y0, z0 = centre
+        dy, dz = self.y - y0, self.z - z0
+        yn = y0 + dy * c + dz * s
+        zn = z0 - dy * s + dz * c
+        return self.with_points(yn, zn, step or f"rotated by {angle:+.9g} rad about ({y0:g}, {z0:g})")
+
+    # ------------------------------------------------------------------ the curve
+    @cached_property
+    def arc_length(self) -> np.ndarray:
+        """Chord-length parameter ``s`` of the points [mm], starting at 0."""
+        d = np.hypot(np.diff(self.y), np.diff(self.z))
+        return np.concatenate(([0.0], np.cumsum(d)))
+
+    @cached_property
+    def _splines(self):
+        s = self.arc_length
+        if self.analytic or self.smoothing == 0:
+            return CubicSpline(s, self.y), CubicSpline(s, self.z), (0.0, 0.0)
+        lam = self.smoothing
+        sy = make_smoothing_spline(s, self.y, lam=lam)
+        sz = make_smoothing_spline(s, self.z, lam=lam)
+        res = np.hypot(sy(s) - self.y, sz(s) - self.z)
+        return sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()))
+
+    @property
+    def smoothing_residual(self) -> tuple[float, float]:
+        """RMS and maximum distance between the points and the smooth curve [mm] (0 when interpolating)."""
+        return self._splines[2]
+
+    @property
+    def smoothing_description(self) -> str:
+        """One line saying how the curve was made, for reports and the CLI."""
+        if self.analytic:
+            return "interpolating cubic spline through points sampled from the exact definition"
+        if self.smoothing == 0:
+            return "interpolating cubic spline (smoothing=0)"
+        rms, mx = self.smoothing_residual
+        how = "strength chosen by generalised cross-validation" if self.smoothing is None else f"lam={self.smoothing:g}"
+        return f"cubic smoothing spline in arc length ({how}); points to curve rms {rms:.4f} mm, max {mx:.4f} mm"
+
+    def curve(self, s, nu: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """``(y(s), z(s))`` of the smooth curve, or their ``nu``-th derivative.
+
+        Parameters
+        ----------
+        s : array_like
+            Arc-length parameter [mm], within ``[0, arc_length[-1]]``.
+        nu : int
+            Derivative order (0, 1 or 2).
+        """
+        sy, sz, _ = self._splines
+        s = np.asarray(s, dtype=float)
+        return sy(s, nu), sz(s, nu)
+
+    def resample(self, spacing: float) -> "Profile":
+        """Points on the smooth curve at equal arc-length ``spacing`` [mm].
+
+        The result interpolates those points (``smoothing=0``; ``analytic`` kept), so a
+        resampled smooth profile keeps its shape (tested to 1e-3 mm in ``z(y)``).
+        """
+        if not (spacing > 0 and np.isfinite(spacing)):
+            raise ProfileError(f"{self.label}: resampling spacing must be positive, got {spacing!r}")
+        total = self.arc_length[-1]
+        n = max(int(math.ceil(total / spacing)) + 1, MIN_POINTS)
+        s = np.linspace(0.0, total, n)
+        y, z = self.curve(s)
+        return replace(
+            self,
+            y=y,
+            z=z,
+            smoothing=None if self.analytic else 0.0,
+            provenance=self.provenance.with_step(f"resampled on the smooth curve at {total / (n - 1):.6g} mm arc length"),
+        )
+
+    # ------------------------------------------------------------------ graph z(y)
+    @cached_property
+    def _graph(self):
+        """Dense samples of the running band: (s, y, z) with y strictly increasing."""
+        total = self.arc_length[-1]
+        n = max(int(total / _DENSE_DS) + 1, 2 * self.n_points)
+        s = np.linspace(0.0, total, n)
+        y, z = self.curve(s)
+        inc = np.diff(y) > 0
+        # longest run of increasing y
+        edges = np.flatnonzero(np.diff(np.concatenate(([0], inc.astype(np.int8), [0]))))
+        starts, stops = edges[::2], edges[1::2]
+        k = int(np.argmax(stops - starts))
+        i0, i1 = starts[k], stops[k] + 1
+        return s[i0:i1], y[i0:i1], z[i0:i1]
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """Lateral range ``(y_min, y_max)`` of the running band, where ``z(y)`` exists [mm]."""
+        _, y, _ = self._graph
+        return float(y[0]), float(y[-1])
+
+    def s_at(self, y) -> np.ndarray:
+        """Arc-length parameter of the running-band point at lateral position ``y`` [mm].
+
+        Raises ``ProfileError`` outside the band.
+        """
+        sg, yg, _ = self._graph
+        y = np.asarray(y, dtype=float)
+        lo, hi = yg[0], yg[-1]
+        if np.any((y < lo - 1e-9) | (y > hi + 1e-9)) or np.any(~np.isfinite(y)):
+            bad = y[(y < lo - 1e-9) | (y > hi + 1e-9) | ~np.isfinite(y)].ravel()[0]
+            raise ProfileError(
+                f"{self.label}: y = {bad:.4f} mm is outside the running band [{lo:.3f}, {hi:.3f}] mm of the profile"
+            )
+        s = np.interp(y, yg, sg)
+        # one Newton step on y(s) = y removes the linear-interpolation error
+        ys, _ = self.curve(s)
+        dys, _ = self.curve(s, 1)
+        return s - (ys - y) / dys
+
+    def z_at(self, y) -> np.ndarray:
+        """``z(y)`` on the running band [mm]."""
+        _, z = self.curve(self.s_at(y))
+        return z
+
+    def slope(self, y) -> np.ndarray:
+        """``dz/dy`` on the running band [-]."""
+        s = self.s_at(y)
+        dy, dz = self.curve(s, 1)
+        return dz / dy
+
+    def curvature(self, y) -> np.ndarray:
+        """Curvature ``kappa = z'' / (1 + z'^2)^(3/2)`` of the graph ``z(y)`` [1/mm].
+
+        With ``z`` downwards, ``kappa > 0`` where ``z`` has a local minimum: a convex
+        rail head, a laterally hollow (concave) wheel tread (``methods.md`` §2.3).
+        Computed from the parametric curve, ``(y' z'' - z' y'') / (y'^2 + z'^2)^(3/2)``.
+        """
+        s = self.s_at(y)
+        dy, dz = self.curve(s, 1)
+        ddy, ddz = self.curve(s, 2)
+        return (dy * ddz - dz * ddy) / np.hypot(dy, dz) ** 3
+
+    def lateral_radius(self, y) -> np.ndarray:
+        """Signed lateral radius of curvature, convex positive, concave negative [mm].
+
+        For a rail the material lies at larger ``z``, so convex means ``kappa > 0``; for a
+        wheel it lies at smaller ``z`` (towards the axle), so convex means
+        ``kappa < 0``.  Straight parts give ``inf``.
+        """
+        k = self.curvature(y)
+        sign = 1.0 if self.kind == "rail" else -1.0
+        with np.errstate(divide="ignore"):
+            return np.where(k == 0.0, np.inf, sign / k)
+
+    def tabulate(self, spacing: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+        """``(y, z(y))`` on a uniform grid of ``spacing`` [mm] over the running band."""
+        lo, hi = self.band
+        n = int(math.floor((hi - lo) / spacing)) + 1
+        y = lo + spacing * np.arange(n)
+        return y, self.z_at(y)
+
+
+def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: str) -> None:
+    if kind not in KINDS:
+        raise ProfileError(f"{label}: kind must be one of {KINDS}, got {kind!r}")
+    if side not in SIDES:
+        raise ProfileError(f"{label}: side must be one of {SIDES}, got {side!r}")
+    if y.ndim != 1 or z.ndim != 1 or y.shape != z.shape:
+        raise ProfileError(f"{label}: y and z must be 1-D arrays of equal length, got shapes {y.shape} and {z.shape}")
+    bad = ~(np.isfinite(y) & np.isfinite(z))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ProfileError(
+            f"{label}: point {i} is not finite (y={y[i]}, z={z[i]}); {int(bad.sum())} non-finite point(s) - "
+            "remove or mask them in the file"
+        )
+    if y.size < MIN_POINTS:
+        raise ProfileError(f"{label}: {y.size} point(s), at least {MIN_POINTS} are needed for a profile curve")
+    size = max(np.ptp(y), np.ptp(z))
+    if not (SIZE_RANGE_MM[0] <= size <= SIZE_RANGE_MM[1]):
+        hint = (
+            "the values look like metres: multiply by 1000 (CLI: --units m)"
+            if size < SIZE_RANGE_MM[0]
+            else "the values look like micrometres or 1/100 mm: check the units"
+        )
+        raise UnitError(
+            f"{label}: the profile spans {size:.6g} (largest of its width and height), outside the "
+            f"{SIZE_RANGE_MM[0]:g}-{SIZE_RANGE_MM[1]:g} mm of a real profile; {hint}"
+        )
+    d = np.hypot(np.diff(y), np.diff(z))
+    rep = d < REPEAT_TOL
+    if rep.any():
+        i = int(np.flatnonzero(rep)[0])
+        raise ProfileError(
+            f"{label}: points {i} and {i + 1} are repeated (y={y[i]:.6f}, z={z[i]:.6f}); "
+            f"{int(rep.sum())} repeated pair(s) - remove duplicates (readers do this with --drop-duplicates)"
+        )
+    ty, tz = np.diff(y) / d, np.diff(z) / d
+    cosang = ty[:-1] * ty[1:] + tz[:-1] * tz[1:]
+    zig = cosang < math.cos(math.radians(ZIGZAG_ANGLE_DEG))
+    if zig.any():
+        i = int(np.flatnonzero(zig)[0]) + 1
+        raise ProfileError(
+            f"{label}: the curve turns back on itself at point {i} (y={y[i]:.4f}, z={z[i]:.4f}); "
+            f"{int(zig.sum())} zig-zag point(s) - a stitched or unsorted point list; sort or clean the data"
+        )
+    if y[-1] <= y[0]:
+        what = "flange back to field side" if kind == "wheel" else "gauge side to field side"
+        raise ProfileError(
+            f"{label}: points run from y={y[0]:.3f} to y={y[-1]:.3f} mm; canonical order is {what} "
+            "(increasing y) - reverse the point order or let the reader detect the convention"
+        )
+    from shapely import LineString
+
+    if not LineString(np.column_stack((y, z))).is_simple:
+        raise ProfileError(f"{label}: the profile curve intersects itself (a loop in the point list)")
