@@ -1,0 +1,361 @@
+"""The wheelset on the track: an immutable :class:`Setup` and the placement of each profile.
+
+Conventions: ``docs/conventions.md`` (``../shared/spec/methods.md`` §1.2–1.3).  Track
+frame: origin at the track centre line in the plane through the rail tops, ``y_t``
+positive towards the right rail, ``z_t`` positive downwards.  Every profile is given in
+its canonical (right-hand) frame; the left wheel and rail are mirrored (``y -> -y``)
+into the track frame.
+
+Placement of a rail (``methods.md`` §1.3), one function per step:
+
+1. :func:`incline` — rotate the upright profile by ``a = atan(1/n)`` about the crown so
+   the head leans towards the track centre: ``y' = y cos a + z sin a``,
+   ``z' = -y sin a + z cos a`` (skipped for a rail supplied already inclined);
+2. :func:`level` — shift vertically so the highest point is at ``z = 0`` (the track
+   plane rests on the rail tops);
+3. :func:`gauge_point_of` — the gauge point, ``h_g`` below that top;
+4. lateral placement — the two gauge points ``G`` apart, or (benchmark use) each rail's
+   origin at ``rail_origin_offset`` from the track centre.
+
+Wheels: the flange backs are at ``±B/2`` from the wheelset centre and each wheel's origin
+(taping line) ``taping_offset`` further out, i.e. at ``±(B/2 + taping_offset)`` = ±750 mm
+by default (the ``e0`` of Klingel's formula and EN 15302).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from wrprofile.errors import ProfileKindError, SetupError
+from wrprofile.profile import Profile
+
+__all__ = [
+    "Inclination",
+    "parse_inclination",
+    "Setup",
+    "RailPlacement",
+    "incline",
+    "level",
+    "gauge_point_of",
+    "rail_placement",
+    "DEFAULTS",
+]
+
+#: Nominal values of ``methods.md`` §1.3 [mm].
+DEFAULTS = {
+    "gauge": 1435.0,  # EN 13848 / TSI nominal track gauge
+    "gauge_depth": 14.0,  # gauge measuring depth below the rail top (EN 13848-1)
+    "flange_back": 1360.0,  # flange-back spacing (EN 13715 / UIC 510-2 nominal)
+    "taping_offset": 70.0,  # flange back -> taping line (EN 13715)
+    "r0": 460.0,  # nominal rolling radius, 920 mm wheels
+}
+
+
+@dataclass(frozen=True)
+class Inclination:
+    """Rail inclination (cant of the rail towards the track centre).
+
+    Parameters
+    ----------
+    angle : float
+        Rotation of each rail about its longitudinal axis [rad], head towards the track
+        centre; ``atan(1/n)`` for ``1:n``.
+    already_inclined : bool
+        The rail data is supplied in the inclined position: no rotation is applied.
+    label : str
+        How the user gave it (``"1:40"``, ``"1.432deg"``, ``"inclined"``).
+    """
+
+    angle: float = math.atan(1 / 40)
+    already_inclined: bool = False
+    label: str = "1:40"
+
+    def __post_init__(self):
+        if not math.isfinite(self.angle) or abs(self.angle) > math.radians(10):
+            raise SetupError(f"rail inclination {self.label!r} = {self.angle!r} rad is not a plausible cant (|a| <= 10 deg)")
+
+    @property
+    def applied_angle(self) -> float:
+        """The rotation actually applied to the rail profile [rad] (0 when already inclined)."""
+        return 0.0 if self.already_inclined else self.angle
+
+    def __str__(self) -> str:
+        return "already inclined (no rotation)" if self.already_inclined else self.label
+
+
+_RATIO = re.compile(r"^\s*1\s*:\s*([0-9]*\.?[0-9]+(?:[eE][-+]?\d+)?)\s*$")
+_ANGLE = re.compile(r"^\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?\d+)?)\s*(deg|rad|°)?\s*$")
+
+
+def parse_inclination(text: "str | float | Inclination") -> Inclination:
+    """Parse a rail inclination: ``"1:40"``, ``"1:20"``, ``"none"``, ``"1.432deg"``, ``"0.025rad"``, ``"inclined"``.
+
+    A bare number is an angle in radians.  ``"none"``/``"vertical"``/``"0"`` mean an
+    upright rail; ``"inclined"`` means the rail data is already in the inclined position.
+
+    Raises
+    ------
+    SetupError
+        A string that does not parse, with the accepted forms.
+    """
+    if isinstance(text, Inclination):
+        return text
+    if isinstance(text, (int, float)):
+        return Inclination(float(text), label=f"{float(text):g}rad")
+    s = str(text).strip().lower()
+    if s in ("none", "vertical", "upright", "0"):
+        return Inclination(0.0, label="none")
+    if s in ("inclined", "already-inclined", "already_inclined"):
+        return Inclination(0.0, already_inclined=True, label="inclined")
+    m = _RATIO.match(s)
+    if m:
+        n = float(m.group(1))
+        if n <= 0:
+            raise SetupError(f"rail inclination {text!r}: the ratio 1:n needs n > 0")
+        return Inclination(math.atan(1.0 / n), label=f"1:{m.group(1)}")
+    m = _ANGLE.match(s)
+    if m and m.group(2):
+        value = float(m.group(1))
+        angle = math.radians(value) if m.group(2) in ("deg", "°") else value
+        return Inclination(angle, label=s)
+    raise SetupError(
+        f"cannot parse rail inclination {text!r}: use 1:n (e.g. 1:40, 1:20), an angle with unit "
+        "(1.432deg, 0.025rad), 'none' for upright rails or 'inclined' for rail data already inclined"
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Setup:
+    """A wheelset on a track: four profiles and the assembly dimensions.
+
+    Parameters
+    ----------
+    wheel_left, wheel_right, rail_left, rail_right : Profile
+        Canonical (right-hand) profiles; the left ones are mirrored into the track frame.
+    gauge : float
+        Track gauge ``G`` between the gauge points [mm] (default 1435).
+    gauge_depth : float
+        Gauge measuring depth ``h_g`` below the rail top [mm] (default 14).
+    inclination : Inclination or str
+        Rail inclination (default 1:40), see :func:`parse_inclination`.
+    flange_back : float
+        Flange-back spacing ``B`` [mm] (default 1360).
+    taping_offset : float
+        Flange back -> wheel profile origin (taping line) [mm] (default 70).
+    r0_left, r0_right : float
+        Nominal rolling radius of each wheel at its profile origin [mm] (default 460).
+    rail_origin_offset : float or None
+        If given, each rail's profile origin is put at this distance from the track
+        centre [mm] instead of placing the rails by gauge (EN 15302:2008 benchmark:
+        750 mm with rails already inclined).
+
+    Raises
+    ------
+    SetupError, ProfileKindError
+        Wheels and rails swapped, or implausible dimensions.
+    """
+
+    wheel_left: Profile
+    wheel_right: Profile
+    rail_left: Profile
+    rail_right: Profile
+    gauge: float = DEFAULTS["gauge"]
+    gauge_depth: float = DEFAULTS["gauge_depth"]
+    inclination: Inclination = field(default_factory=Inclination)
+    flange_back: float = DEFAULTS["flange_back"]
+    taping_offset: float = DEFAULTS["taping_offset"]
+    r0_left: float = DEFAULTS["r0"]
+    r0_right: float = DEFAULTS["r0"]
+    rail_origin_offset: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "inclination", parse_inclination(self.inclination))
+        for name in ("wheel_left", "wheel_right", "rail_left", "rail_right"):
+            p = getattr(self, name)
+            want = name.split("_")[0]
+            if not isinstance(p, Profile):
+                raise SetupError(f"{name} must be a Profile, got {type(p).__name__}")
+            if p.kind != want:
+                raise ProfileKindError(f"{name}: {p.label} is a {p.kind} profile, but a {want} is expected here")
+        for name, lo, hi in (
+            ("gauge", 500.0, 2500.0),
+            ("gauge_depth", 0.0, 40.0),
+            ("flange_back", 500.0, 2500.0),
+            ("taping_offset", 0.0, 200.0),
+            ("r0_left", 100.0, 1000.0),
+            ("r0_right", 100.0, 1000.0),
+        ):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo < v < hi):
+                raise SetupError(f"{name} = {v!r} mm is outside the plausible range ({lo:g}, {hi:g}) mm")
+        if self.rail_origin_offset is not None and not (100.0 < self.rail_origin_offset < 1250.0):
+            raise SetupError(f"rail_origin_offset = {self.rail_origin_offset!r} mm is outside (100, 1250) mm")
+
+    @classmethod
+    def from_profiles(cls, wheel: Profile, rail: Profile, *, wheel_right: Profile | None = None,
+                      rail_right: Profile | None = None, **kwargs) -> "Setup":
+        """A setup from one wheel and one rail (used on both sides, mirrored), or four profiles."""
+        wr = wheel_right if wheel_right is not None else wheel
+        rr = rail_right if rail_right is not None else rail
+        return cls(wheel.with_side("left"), wr.with_side("right"), rail.with_side("left"), rr.with_side("right"), **kwargs)
+
+    @classmethod
+    def default(cls, **kwargs) -> "Setup":
+        """S1002 wheels on 60E1 rails at 1:40, gauge 1435, B = 1360, r0 = 460 mm (``methods.md`` §1.3)."""
+        from wrprofile.standards import standard_profile
+
+        return cls.from_profiles(standard_profile("S1002"), standard_profile("60E1"), **kwargs)
+
+    def replace(self, **changes) -> "Setup":
+        """A copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+    @property
+    def wheel_origin_offset(self) -> float:
+        """Distance of each wheel's profile origin from the wheelset centre, ``B/2 + taping_offset`` [mm]."""
+        return 0.5 * self.flange_back + self.taping_offset
+
+    @property
+    def e0(self) -> float:
+        """Half the lateral distance between the nominal contact points (taping lines) [mm]."""
+        return self.wheel_origin_offset
+
+    @property
+    def r0(self) -> float:
+        """Mean nominal rolling radius [mm]."""
+        return 0.5 * (self.r0_left + self.r0_right)
+
+    def wheel(self, side: str) -> Profile:
+        return self.wheel_right if side == "right" else self.wheel_left
+
+    def rail(self, side: str) -> Profile:
+        return self.rail_right if side == "right" else self.rail_left
+
+    def r0_of(self, side: str) -> float:
+        return self.r0_right if side == "right" else self.r0_left
+
+    def describe(self) -> dict:
+        """The setup as plain values (for JSON summaries and file headers)."""
+        return {
+            "wheel_left": self.wheel_left.name,
+            "wheel_right": self.wheel_right.name,
+            "rail_left": self.rail_left.name,
+            "rail_right": self.rail_right.name,
+            "gauge_mm": self.gauge,
+            "gauge_depth_mm": self.gauge_depth,
+            "inclination": str(self.inclination),
+            "inclination_rad": self.inclination.applied_angle,
+            "flange_back_mm": self.flange_back,
+            "taping_offset_mm": self.taping_offset,
+            "r0_left_mm": self.r0_left,
+            "r0_right_mm": self.r0_right,
+            "rail_origin_offset_mm": self.rail_origin_offset,
+            "rail_placement": "by profile origin" if self.rail_origin_offset is not None else "by gauge",
+        }
+
+
+# ---------------------------------------------------------------------- rail placement
+@dataclass(frozen=True)
+class RailPlacement:
+    """Where one rail sits: its canonical point ``(y, z)`` goes to the track frame as
+
+    ``y_t = sign * (offset + y cos a + z sin a)``, ``z_t = -y sin a + z cos a + dz``
+
+    with ``sign`` +1 for the right rail and -1 for the left one.
+
+    Attributes
+    ----------
+    angle : float  rotation applied [rad]
+    dz : float  vertical shift putting the highest point at ``z = 0`` [mm]
+    offset : float  lateral distance of the profile origin from the track centre [mm]
+    gauge_point_y : float  gauge point in the inclined, levelled profile frame [mm]
+    top_y : float  lateral position of the highest point, inclined frame [mm]
+    """
+
+    angle: float
+    dz: float
+    offset: float
+    gauge_point_y: float
+    top_y: float
+
+    def to_track(self, y, z, sign: float):
+        """Canonical rail coordinates -> track frame ``(y_t, z_t)`` [mm]."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        return sign * (self.offset + y * c + z * s), -y * s + z * c + self.dz
+
+    def direction_to_track(self, dy, dz, sign: float):
+        """A direction (tangent) vector, canonical -> track frame."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        return sign * (dy * c + dz * s), -dy * s + dz * c
+
+    def from_track(self, y_t, sign: float, z_t):
+        """Track frame -> canonical rail coordinates ``(y, z)`` [mm]."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        yp = sign * y_t - self.offset
+        zp = z_t - self.dz
+        return yp * c - zp * s, yp * s + zp * c
+
+
+def incline(rail: Profile, inclination: Inclination) -> Profile:
+    """Step 1: the rail rotated by the inclination about its origin (``methods.md`` §1.3)."""
+    a = inclination.applied_angle
+    if a == 0.0:
+        return rail
+    return rail.rotated(a, step=f"inclined {inclination.label} ({a:.9g} rad) towards the track centre")
+
+
+def level(rail: Profile) -> tuple[Profile, float]:
+    """Step 2: shift so that the highest point (smallest ``z``) is at ``z = 0``.
+
+    Returns the levelled profile and the shift ``dz`` [mm] applied.
+    """
+    s = np.linspace(0.0, rail.arc_length[-1], max(4 * rail.n_points, int(rail.arc_length[-1] / 0.01)))
+    _, z = rail.curve(s)
+    k = int(np.argmin(z))
+    # refine the minimum of z(s) with a parabola through the neighbours
+    if 0 < k < s.size - 1:
+        z0, z1, z2 = z[k - 1], z[k], z[k + 1]
+        den = z0 - 2 * z1 + z2
+        t = 0.5 * (z0 - z2) / den if den > 0 else 0.0
+        sk = s[k] + t * (s[1] - s[0])
+        _, zk = rail.curve(np.array([sk]))
+        ztop = float(zk[0])
+    else:
+        ztop = float(z[k])
+    dz = -ztop
+    return rail.translated(dz=dz) if dz != 0.0 else rail, dz
+
+
+def gauge_point_of(rail: Profile, depth: float) -> float:
+    """Step 3: lateral position of the gauge point of a levelled rail [mm].
+
+    The point of the gauge face nearest the track centre (smallest ``y``) between the
+    top and ``depth`` below it (``methods.md`` §1.3); computed by
+    :func:`wrprofile.measures.gauge_point`.
+    """
+    from wrprofile.measures import gauge_point
+
+    return float(gauge_point(rail, depth=depth))
+
+
+def _top_y(rail: Profile) -> float:
+    s = np.linspace(0.0, rail.arc_length[-1], max(4 * rail.n_points, int(rail.arc_length[-1] / 0.01)))
+    y, z = rail.curve(s)
+    return float(y[int(np.argmin(z))])
+
+
+def rail_placement(setup: Setup, side: str) -> RailPlacement:
+    """Steps 1–4 for one rail of ``setup`` (``side`` = ``"left"`` or ``"right"``)."""
+    rail = setup.rail(side)
+    inclined = incline(rail, setup.inclination)
+    levelled, dz = level(inclined)
+    gp = gauge_point_of(levelled, setup.gauge_depth)
+    if setup.rail_origin_offset is not None:
+        offset = setup.rail_origin_offset
+    else:
+        offset = 0.5 * setup.gauge - gp
+    return RailPlacement(setup.inclination.applied_angle, dz, offset, gp, _top_y(levelled))
