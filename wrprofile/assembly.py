@@ -305,6 +305,10 @@ def incline(rail: Profile, inclination: Inclination) -> Profile:
     a = inclination.applied_angle
     if a == 0.0:
         return rail
+    if not (rail.analytic or rail.smoothing == 0):
+        # rotate dense points of the smooth curve (interpolated), not the raw points, so the
+        # rotated rail has exactly the smoothed shape and needs no second smoothing fit
+        rail = rail.resample(0.02)
     return rail.rotated(a, step=f"inclined {inclination.label} ({a:.9g} rad) towards the track centre")
 
 

@@ -181,7 +181,14 @@ class Profile:
         """The same canonical profile used on the other side (no coordinate change)."""
         if side not in SIDES:
             raise ProfileError(f"side must be one of {SIDES}, got {side!r}")
-        return replace(self, side=side)
+        if side == self.side:
+            return self
+        other = replace(self, side=side)
+        # same points, same curve: share the (possibly expensive) spline fit
+        for key in ("arc_length", "_splines", "_graph"):
+            if key in self.__dict__:
+                other.__dict__[key] = self.__dict__[key]
+        return other
 
     def with_points(self, y, z, *steps: str, name: str | None = None) -> "Profile":
         """A new profile with other points and ``steps`` added to the provenance."""
@@ -216,14 +223,7 @@ class Profile:
 
     @cached_property
     def _splines(self):
-        s = self.arc_length
-        if self.analytic or self.smoothing == 0:
-            return CubicSpline(s, self.y), CubicSpline(s, self.z), (0.0, 0.0)
-        lam = self.smoothing
-        sy = make_smoothing_spline(s, self.y, lam=lam)
-        sz = make_smoothing_spline(s, self.z, lam=lam)
-        res = np.hypot(sy(s) - self.y, sz(s) - self.z)
-        return sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()))
+        return _fit_curve(self.arc_length, self.y, self.z, self.smoothing, self.analytic)
 
     @property
     def smoothing_residual(self) -> tuple[float, float]:
@@ -357,6 +357,35 @@ class Profile:
         n = int(math.floor((hi - lo) / spacing)) + 1
         y = lo + spacing * np.arange(n)
         return y, self.z_at(y)
+
+
+_FIT_CACHE: dict = {}
+_FIT_CACHE_SIZE = 64
+
+
+def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic: bool):
+    """Spline pair ``y(s), z(s)`` and the fit residual; cached by content.
+
+    Copies of a profile (other side, other name) share the fit; the GCV choice of the
+    smoothing strength costs about 0.5 s per coordinate for 1000 points.
+    """
+    import hashlib
+
+    key = (hashlib.sha1(y.tobytes() + z.tobytes()).digest(), smoothing, analytic)
+    hit = _FIT_CACHE.get(key)
+    if hit is not None:
+        return hit
+    if analytic or smoothing == 0:
+        out = CubicSpline(s, y), CubicSpline(s, z), (0.0, 0.0)
+    else:
+        sy = make_smoothing_spline(s, y, lam=smoothing)
+        sz = make_smoothing_spline(s, z, lam=smoothing)
+        res = np.hypot(sy(s) - y, sz(s) - z)
+        out = sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()))
+    if len(_FIT_CACHE) >= _FIT_CACHE_SIZE:
+        _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
+    _FIT_CACHE[key] = out
+    return out
 
 
 def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: str) -> None:

@@ -1,0 +1,121 @@
+"""The wheel/rail pair options shared by ``contact``, ``conicity``, ``hertz``, ``curving``.
+
+Defaults are the nominal values of ``methods.md`` §1.3 (``wrprofile.assembly.DEFAULTS``):
+S1002 wheels on 60E1 rails at 1:40, gauge 1435 mm measured 14 mm below the top,
+flange-back spacing 1360 mm, r0 = 460 mm, with wheelset roll.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from wrprofile.assembly import DEFAULTS, Inclination, Setup, parse_inclination
+from wrprofile.errors import SetupError
+
+__all__ = ["add_pair_arguments", "setup_from_args", "shifts_from_args", "table_from_args", "parse_range",
+           "load_pair_profile"]
+
+
+def parse_range(text: str, name: str = "range") -> np.ndarray:
+    """``"START:STOP:STEP"`` -> the values from START to STOP inclusive in steps of STEP.
+
+    Raises ``SetupError`` for anything else (with the expected form).
+    """
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, step = (float(p) for p in parts)
+    except ValueError:
+        raise SetupError(f"{name} {text!r} does not parse: use START:STOP:STEP, e.g. -10:10:0.1") from None
+    if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
+        raise SetupError(f"{name} {text!r}: need STEP > 0 and STOP >= START")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 1_000_000:
+        raise SetupError(f"{name} {text!r} asks for {n} values; at most 1,000,000")
+    return np.round(start + step * np.arange(n), 10)
+
+
+def add_pair_arguments(parser: argparse.ArgumentParser, *, shifts: bool = True) -> None:
+    """Add the wheel/rail pair options to ``parser``."""
+    g = parser.add_argument_group("wheel/rail pair (defaults: S1002 on 60E1 at 1:40, methods.md 1.3)")
+    g.add_argument("--wheel", metavar="W", help="wheel profile for both sides: file or standard name (default S1002)")
+    g.add_argument("--wheel-left", metavar="W", help="left wheel profile (file measured as a left wheel, or name)")
+    g.add_argument("--wheel-right", metavar="W", help="right wheel profile")
+    g.add_argument("--rail", metavar="R", help="rail profile for both sides: file or standard name (default 60E1)")
+    g.add_argument("--rail-left", metavar="R", help="left rail profile")
+    g.add_argument("--rail-right", metavar="R", help="right rail profile")
+    g.add_argument("--inclination", default="1:40",
+                   help="rail inclination: 1:40 (default), 1:20, none, an angle such as 1.432deg or 0.025rad")
+    g.add_argument("--rail-inclined", action="store_true",
+                   help="the rail data is already in the inclined position: no rotation")
+    g.add_argument("--gauge", type=float, default=DEFAULTS["gauge"], help="track gauge [mm] (default 1435)")
+    g.add_argument("--gauge-depth", type=float, default=DEFAULTS["gauge_depth"],
+                   help="gauge measuring depth below the rail top [mm] (default 14)")
+    g.add_argument("--rail-origin-offset", type=float, metavar="MM",
+                   help="put each rail profile's origin at this distance from the track centre [mm] instead of "
+                        "placing the rails by gauge (EN 15302 benchmark: 750)")
+    g.add_argument("--flange-back", type=float, default=DEFAULTS["flange_back"],
+                   help="flange-back spacing [mm] (default 1360)")
+    g.add_argument("--taping-offset", type=float, default=DEFAULTS["taping_offset"],
+                   help="flange back to taping line (wheel profile origin) [mm] (default 70)")
+    g.add_argument("--r0", type=float, help="nominal rolling radius of both wheels [mm] (default 460)")
+    g.add_argument("--r0-left", type=float, help="nominal rolling radius of the left wheel [mm]")
+    g.add_argument("--r0-right", type=float, help="nominal rolling radius of the right wheel [mm]")
+    g.add_argument("--no-roll", action="store_true",
+                   help="no wheelset roll: each wheel lowered onto its rail (EN 15302:2008 tables)")
+    g.add_argument("--tolerance", type=float, default=0.01,
+                   help="gap tolerance for multiple contact points [mm] (default 0.01)")
+    if shifts:
+        g.add_argument("--y", default="-10:10:0.1", metavar="START:STOP:STEP",
+                       help="lateral shifts of the wheelset [mm] (default -10:10:0.1); write --y=-5:5:0.1")
+
+
+def load_pair_profile(spec: str, kind: str, side: str):
+    """A profile from a file path or a standard name (via ``wrprofile.io.load_profile``)."""
+    from wrprofile.io import load_profile
+
+    return load_profile(spec, kind=kind, side=side)
+
+
+def setup_from_args(args) -> Setup:
+    """The :class:`~wrprofile.assembly.Setup` described by the pair options."""
+    wl = args.wheel_left or args.wheel or "S1002"
+    wr = args.wheel_right or args.wheel or "S1002"
+    rl = args.rail_left or args.rail or "60E1"
+    rr = args.rail_right or args.rail or "60E1"
+    inclination = parse_inclination(args.inclination)
+    if args.rail_inclined:
+        inclination = Inclination(0.0, already_inclined=True, label="inclined")
+    r0 = args.r0 if args.r0 is not None else DEFAULTS["r0"]
+    return Setup(
+        wheel_left=load_pair_profile(wl, "wheel", "left"),
+        wheel_right=load_pair_profile(wr, "wheel", "right"),
+        rail_left=load_pair_profile(rl, "rail", "left"),
+        rail_right=load_pair_profile(rr, "rail", "right"),
+        gauge=args.gauge,
+        gauge_depth=args.gauge_depth,
+        inclination=inclination,
+        flange_back=args.flange_back,
+        taping_offset=args.taping_offset,
+        r0_left=args.r0_left if args.r0_left is not None else r0,
+        r0_right=args.r0_right if args.r0_right is not None else r0,
+        rail_origin_offset=args.rail_origin_offset,
+    )
+
+
+def shifts_from_args(args) -> np.ndarray:
+    """The lateral shifts of ``--y`` [mm]."""
+    return parse_range(args.y, "--y")
+
+
+def table_from_args(args, y=None):
+    """The contact table of the pair options (shifts from ``--y`` unless ``y`` is given)."""
+    from wrprofile.contact import contact_table
+
+    setup = setup_from_args(args)
+    shifts = shifts_from_args(args) if y is None else y
+    return contact_table(setup, shifts, roll=not args.no_roll, tolerance=args.tolerance)

@@ -1,0 +1,90 @@
+"""``wrprofile contact``: contact points for every lateral shift of a wheelset."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from wrprofile.cli._pair import add_pair_arguments, setup_from_args, shifts_from_args
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "contact",
+        help="contact points, rolling radii, Δr, contact angles and radii for every lateral shift",
+        description="Rigid wheel-rail contact for every lateral shift (methods.md 2). Without options: "
+                    "S1002 on 60E1 at 1:40, gauge 1435, flange-back 1360, r0 460, with roll.",
+    )
+    add_pair_arguments(p)
+    p.add_argument("-o", "--output", metavar="OUT.csv", help="write the full table as CSV (atomic)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.set_defaults(func=run)
+
+
+def summary(table) -> dict:
+    """Plain-value summary of a contact table (for the CLI and reports)."""
+    y = table.y
+    out = {
+        "setup": table.setup.describe() if table.setup is not None else None,
+        "roll": "solved" if table.roll_used else "none",
+        "n_shifts": int(y.size),
+        "y_range_mm": [float(y[0]), float(y[-1])],
+        "gauge_point_y_mm": {"left": table.rail_gauge_points[0], "right": table.rail_gauge_points[1]},
+        "jumps": [
+            {"y_mm": j.y, "side": j.side, "wheel_y_before_mm": j.wheel_y_before, "wheel_y_after_mm": j.wheel_y_after,
+             "delta_r_before_mm": j.delta_r_before, "delta_r_after_mm": j.delta_r_after}
+            for j in table.jumps
+        ],
+        "flange_contact_y_mm": {"left": _nan_none(table.flange_contact_y("left")),
+                                "right": _nan_none(table.flange_contact_y("right"))},
+        "max_contacts": int(max(table.n_contacts_left.max(), table.n_contacts_right.max())),
+    }
+    return out
+
+
+def _nan_none(v: float):
+    return None if not math.isfinite(v) else v
+
+
+def run(args) -> int:
+    setup = setup_from_args(args)
+    y = shifts_from_args(args)
+    from wrprofile.contact import contact_table
+
+    table = contact_table(setup, y, roll=not args.no_roll, tolerance=args.tolerance)
+    if args.output:
+        table.to_csv(args.output)
+    s = summary(table)
+    if args.output:
+        s["output"] = args.output
+    if args.json:
+        print(json.dumps(s, indent=1))
+        return 0
+    d = s["setup"]
+    print(f"wheels {d['wheel_left']} / {d['wheel_right']} on rails {d['rail_left']} / {d['rail_right']}, "
+          f"inclination {d['inclination']}, rails placed {d['rail_placement']}, gauge {d['gauge_mm']:g} mm, "
+          f"flange-back {d['flange_back_mm']:g} mm, r0 {d['r0_left_mm']:g}/{d['r0_right_mm']:g} mm, roll {s['roll']}")
+    print(f"{s['n_shifts']} shifts from {y[0]:g} to {y[-1]:g} mm")
+    print(f"{'y [mm]':>8} {'Δr [mm]':>9} {'r_L [mm]':>9} {'r_R [mm]':>9} {'γ_L [rad]':>9} {'γ_R [rad]':>9} "
+          f"{'roll [rad]':>11} {'wheel y_L':>9} {'wheel y_R':>9} {'n_L':>3} {'n_R':>3}")
+    step = max(1, int(round(1.0 / np.median(np.diff(y))))) if y.size > 1 else 1
+    for i in range(0, y.size, step):
+        print(f"{y[i]:8.2f} {table.delta_r[i]:9.4f} {table.r_left[i]:9.3f} {table.r_right[i]:9.3f} "
+              f"{table.contact_angle_left[i]:9.4f} {table.contact_angle_right[i]:9.4f} {table.roll[i]:11.3e} "
+              f"{table.wheel_contact_y_left[i]:9.3f} {table.wheel_contact_y_right[i]:9.3f} "
+              f"{table.n_contacts_left[i]:3d} {table.n_contacts_right[i]:3d}")
+    if s["jumps"]:
+        for j in s["jumps"]:
+            print(f"contact jump at y = {j['y_mm']:+.4f} mm ({j['side']} wheel {j['wheel_y_before_mm']:+.2f} -> "
+                  f"{j['wheel_y_after_mm']:+.2f} mm; Δr {j['delta_r_before_mm']:+.4f} -> {j['delta_r_after_mm']:+.4f} mm)")
+    else:
+        print("no contact jumps")
+    for side in ("left", "right"):
+        v = s["flange_contact_y_mm"][side]
+        print(f"flange contact (angle > 45°) of the {side} wheel from y = {v:+.2f} mm" if v is not None
+              else f"no flange contact of the {side} wheel in this range")
+    if args.output:
+        print(f"table written to {args.output}")
+    return 0
