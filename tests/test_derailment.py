@@ -1,0 +1,198 @@
+"""Flange climbing (wrprofile.derailment) against methods.md §6."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wrprofile.derailment import (
+    check_axle,
+    flange_angle_from_table,
+    length_above,
+    limit_table,
+    moving_mean,
+    nadal_limit,
+    screen_yq,
+    weinstock_limit,
+)
+from wrprofile.errors import SetupError, SignalError
+
+BETA70 = math.radians(70.0)
+
+
+def test_methods_6_nadal_and_weinstock_at_70_deg():
+    """β = 70°, μ = 0.35: Nadal 1.222, Weinstock 1.572 (methods.md §6 quotes 1.22 and 1.57)."""
+    assert float(nadal_limit(BETA70, 0.35)) == pytest.approx(1.222, abs=5e-4)
+    assert float(weinstock_limit(BETA70, 0.35)) == pytest.approx(1.572, abs=5e-4)
+
+
+def test_methods_6_axle_case_below_limits():
+    """Y_f = 70 kN, Q_f = 75 kN, Y_n = 25 kN, Q_n = 90 kN: 0.93 and S = 1.21, below both limits."""
+    c = check_axle(70e3, 75e3, 25e3, 90e3, flange_angle=BETA70, friction=0.35)
+    assert float(c.yq_flanging) == pytest.approx(0.93, abs=0.005)
+    assert float(c.axle_sum) == pytest.approx(1.21, abs=0.005)
+    assert not bool(c.nadal_exceeded) and not bool(c.weinstock_exceeded)
+
+
+def test_methods_6_axle_case_above_limits():
+    """With Q_f = 50 kN: 1.40 and S = 1.68, above both limits."""
+    c = check_axle(70e3, 50e3, 25e3, 90e3, flange_angle=BETA70, friction=0.35)
+    assert float(c.yq_flanging) == pytest.approx(1.40, abs=0.005)
+    assert float(c.axle_sum) == pytest.approx(1.68, abs=0.005)
+    assert bool(c.nadal_exceeded) and bool(c.weinstock_exceeded)
+
+
+def test_axle_check_single_wheel_and_vectorised():
+    c = check_axle([70e3, 70e3], [75e3, 50e3], flange_angle=BETA70, friction=0.35)
+    assert list(c.nadal_exceeded) == [False, True]
+    assert np.all(np.isnan(c.axle_sum)) and not c.weinstock_exceeded.any()
+    assert len(c.to_dataframe()) == 2
+
+
+@settings(max_examples=60, deadline=None)
+@given(beta=st.floats(0.05, math.pi / 2 - 0.05), mu=st.floats(0.0, 1.0))
+def test_nadal_is_the_force_balance_on_the_flange(beta, mu):
+    """Nadal = (tan β − μ)/(1 + μ tan β) = tan(β − atan μ): friction angle subtracted from β."""
+    assert float(nadal_limit(beta, mu)) == pytest.approx(math.tan(beta - math.atan(mu)), rel=1e-9, abs=1e-12)
+    assert float(weinstock_limit(beta, mu)) == pytest.approx(float(nadal_limit(beta, mu)) + mu)
+
+
+def test_limit_table_grid():
+    t = limit_table()
+    assert np.degrees(t.flange_angle)[[0, -1]] == pytest.approx([20.0, 80.0])
+    assert t.friction[[0, -1]] == pytest.approx([0.1, 0.5])
+    i = int(np.argmin(abs(np.degrees(t.flange_angle) - 70)))
+    j = int(np.argmin(abs(t.friction - 0.35)))
+    assert t.nadal[i, j] == pytest.approx(1.222, abs=5e-4)
+    assert t.weinstock[i, j] == pytest.approx(1.572, abs=5e-4)
+    # higher β and lower μ both raise the limit
+    assert np.all(np.diff(t.nadal, axis=0) > 0) and np.all(np.diff(t.nadal, axis=1) < 0)
+    df = t.to_dataframe()
+    assert len(df) == t.flange_angle.size * t.friction.size
+
+
+def test_flange_angle_from_table_largest_contact_angle():
+    table = SimpleNamespace(contact_angle_left=np.radians([2.0, 30.0]), contact_angle_right=np.radians([5.0, 68.0]),
+                            secondary_contact_angle_left=np.array([np.nan, np.nan]),
+                            secondary_contact_angle_right=np.radians([np.nan, 69.5]))
+    assert math.degrees(flange_angle_from_table(table)) == pytest.approx(69.5)
+    assert math.degrees(flange_angle_from_table(table, "left")) == pytest.approx(30.0)
+
+
+def test_flange_angle_from_s1002_profile_is_70_deg():
+    """S1002 nominal flank angle 70.0° (methods.md §1.4), through wrprofile.measures."""
+    standards = pytest.importorskip("wrprofile.standards")
+    pytest.importorskip("wrprofile.measures")
+    from wrprofile.derailment import flange_angle_from_profile
+
+    try:
+        wheel = standards.standard_profile("S1002")
+    except Exception as exc:  # the standard profile library is built by another module
+        pytest.skip(f"S1002 is not available yet: {exc}")
+    assert math.degrees(flange_angle_from_profile(wheel)) == pytest.approx(70.0, abs=0.05)
+
+
+@pytest.mark.parametrize("beta, mu, match", [(0.0, 0.3, "flange angle"), (math.pi / 2, 0.3, "flange angle"),
+                                             (BETA70, -0.1, "friction")])
+def test_bad_angle_or_friction(beta, mu, match):
+    with pytest.raises(SetupError, match=match):
+        nadal_limit(beta, mu)
+
+
+def test_bad_axle_forces():
+    with pytest.raises(SignalError, match="positive"):
+        check_axle(70e3, 0.0, flange_angle=BETA70, friction=0.35)
+    with pytest.raises(SignalError, match="both"):
+        check_axle(70e3, 75e3, 25e3, flange_angle=BETA70, friction=0.35)
+
+
+# ----------------------------------------------------------------- signal screening
+def test_moving_mean_exact_for_linear_signal_nonuniform():
+    """The mean of a linear function over a centred window is its centre value, whatever the sampling."""
+    rng = np.random.default_rng(1)
+    x = np.sort(np.concatenate(([0.0, 10000.0], rng.uniform(0, 10000, 300))))
+    f = 0.3 + 1e-4 * x
+    m = moving_mean(x, f, 2000.0)
+    inside = (x >= 1000) & (x <= 9000)
+    assert np.allclose(m[inside], f[inside], rtol=0, atol=1e-12)
+    assert np.all(np.isnan(m[(x < 999.999) | (x > 9000.001)]))
+
+
+def test_length_above_triangle():
+    x = np.array([0.0, 1.0, 2.0])
+    assert length_above(x, np.array([0.0, 1.0, 0.0]), 0.5) == pytest.approx(1.0)
+
+
+def _pulse_signal(n=2001, length_mm=20000.0):
+    """Y/Q = 0.4 with a 1 m wide rectangular bump to 1.2 at 10 m: raw peak 1.2, 2 m mean 0.8."""
+    s = np.linspace(0.0, length_mm, n)
+    q = np.full(n, 80000.0)
+    yq = np.where(np.abs(s - 10000.0) <= 500.0, 1.2, 0.4)
+    return s, yq * q, q
+
+
+def test_screening_separates_raw_peak_mean_and_duration():
+    s, y, q = _pulse_signal()
+    res = screen_yq(y, q, distance=s, speed=20000.0, threshold=1.0)  # 20 m/s = 72 km/h
+    assert res.raw_peak == pytest.approx(1.2)
+    # a 1 m bump at 1.2 on 0.4 in a 2 m window (10 mm sampling, linear flanks): 0.4 + 0.8 * 0.5 = 0.8
+    assert res.mean_max == pytest.approx(0.8, abs=0.005)
+    # the 2 m mean is flat at 0.8 while the whole bump is inside the window: the first such position
+    assert 9500.0 - 10.0 <= res.mean_max_distance <= 10500.0 + 10.0
+    # raw above 1.0 over about 1 m (the flanks are 10 mm long): 1 m at 20 m/s = 0.05 s
+    assert res.raw_distance_above == pytest.approx(1000.0, abs=10.0)
+    assert res.raw_duration_above == pytest.approx(0.05, abs=0.001)
+    assert res.mean_distance_above == 0.0
+    assert res.passed == (res.mean_max <= 0.8)
+
+
+def test_screening_time_series_with_speed_equals_distance_series():
+    s, y, q = _pulse_signal()
+    v = 25000.0  # mm/s
+    t = s / v
+    by_time = screen_yq(y, q, time=t, speed=v * 3.6 / 3.6)
+    by_dist = screen_yq(y, q, distance=s)
+    assert by_time.mean_max == pytest.approx(by_dist.mean_max, rel=1e-9)
+    assert by_time.distance == pytest.approx(s)
+    assert math.isnan(by_dist.raw_duration_above)  # no time base
+    assert by_time.raw_duration_above == pytest.approx(by_time.raw_distance_above / v)
+
+
+def test_screening_fails_above_0_8():
+    s = np.linspace(0, 10000.0, 501)
+    q = np.full(s.size, 70000.0)
+    res = screen_yq(0.9 * q, q, distance=s)
+    assert res.mean_max == pytest.approx(0.9) and not res.passed
+
+
+def test_screening_variable_speed():
+    """Distance from ∫ v dt with the trapezoid rule: constant acceleration integrates exactly."""
+    t = np.linspace(0.0, 2.0, 201)
+    v = 10000.0 + 5000.0 * t  # mm/s
+    q = np.full(t.size, 60000.0)
+    res = screen_yq(0.5 * q, q, time=t, speed=v)
+    assert res.distance[-1] == pytest.approx(10000.0 * 2 + 2500.0 * 4)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(), "neither distance nor time"),
+        (dict(time=np.arange(5.0)), "speed"),
+        (dict(distance=np.array([0.0, 1000.0, 1000.0, 3000.0, 4000.0])), "strictly increasing"),
+        (dict(distance=np.arange(5.0) * 100.0), "less than"),
+        (dict(time=np.arange(5.0), speed=0.0), "positive"),
+        (dict(distance=np.arange(5.0) * 1000.0, q=np.array([1.0, 1.0, 0.0, 1.0, 1.0])), "positive"),
+        (dict(distance=np.arange(5.0) * 1000.0, q=np.array([1.0, np.nan, 1.0, 1.0, 1.0])), "not finite"),
+        (dict(distance=np.arange(4.0) * 1000.0), "samples"),
+    ],
+)
+def test_screening_bad_signals(kwargs, match):
+    q = kwargs.pop("q", np.full(5, 1.0))
+    with pytest.raises(SignalError, match=match):
+        screen_yq(np.full(5, 0.5), q, **kwargs)
