@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from wrprofile.errors import ProfileKindError, SetupError
+from wrprofile.errors import ProfileError, ProfileKindError, SetupError
 from wrprofile.profile import Profile
 
 __all__ = [
@@ -343,7 +343,7 @@ def gauge_point_of(rail: Profile, depth: float) -> float:
     """
     from wrprofile.measures import gauge_point
 
-    return float(gauge_point(rail, depth=depth))
+    return float(gauge_point(rail, depth=depth)[0])
 
 
 def _top_y(rail: Profile) -> float:
@@ -357,9 +357,20 @@ def rail_placement(setup: Setup, side: str) -> RailPlacement:
     rail = setup.rail(side)
     inclined = incline(rail, setup.inclination)
     levelled, dz = level(inclined)
-    gp = gauge_point_of(levelled, setup.gauge_depth)
     if setup.rail_origin_offset is not None:
+        # placed by its origin: the gauge point is only reported, and may not exist
+        # (rail data that stops less than h_g below the top)
         offset = setup.rail_origin_offset
+        try:
+            gp = gauge_point_of(levelled, setup.gauge_depth)
+        except ProfileError:
+            gp = float("nan")
     else:
+        try:
+            gp = gauge_point_of(levelled, setup.gauge_depth)
+        except ProfileError as exc:
+            raise SetupError(
+                f"{side} rail: cannot place it by gauge: {exc}; give --rail-origin-offset instead"
+            ) from None
         offset = 0.5 * setup.gauge - gp
     return RailPlacement(setup.inclination.applied_angle, dz, offset, gp, _top_y(levelled))

@@ -61,18 +61,22 @@ DEFAULT_TOLERANCE = 0.01
 #: Contact angle above which a wheel is in flange contact (``methods.md`` §4) [rad].
 FLANGE_ANGLE_THRESHOLD = math.radians(45.0)
 
-COARSE_STEP = 0.5  # [mm] wheel-point spacing of the coarse search
-COARSE_MARGIN = 0.05  # [mm] slack on the coarse gap (grid error of 0.5 mm at R = 13 mm is 2.4e-3)
-FINE_STEP = 0.02  # [mm]
+COARSE_STEP = 1.0  # [mm] wheel-point spacing of the coarse search
+COARSE_MARGIN = 0.05  # [mm] slack on the coarse gap (grid error h^2/(8R): 1 mm at R = 13 mm gives 0.01)
+FINE_STEP = 0.05  # [mm]
 MAX_CANDIDATES = 3
-MERGE_DISTANCE = 1.5  # [mm] candidates closer than this on the wheel are one basin
+MERGE_DISTANCE = 2.5  # [mm] candidates closer than this on the wheel are one basin
 EDGE_MARGIN = 0.05  # [mm] contact closer than this to the end of the data is "at the edge"
 JUMP_DETECT = 1.0  # [mm] primary wheel contact moving more than this between shifts
 JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION cell
 JUMP_RESOLUTION = 1e-4  # [mm]
-ROLL_TOL = 1e-10  # [mm] |δ_R - δ_L| at convergence
+JUMP_SUBDIVISION = 10
+ROLL_TOL = 1e-9
+LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only polish the known candidates (r0 * 1e-4 = 0.05 mm)  # [mm] |δ_R - δ_L| at convergence
 _DENSE = 0.01  # [mm] spacing of the lookup tables
 _SIDES = ("left", "right")
+_DEBUG = False
+_SEED_STRIDE = 10
 
 
 # ---------------------------------------------------------------------- geometry per side
@@ -95,6 +99,9 @@ class _Side:
     yr_tab: np.ndarray  # rail surface in the track frame, y increasing
     zr_tab: np.ndarray
     sr_tab: np.ndarray  # rail arc length at yr_tab
+    sr_lo: float  # arc-length range of the rail's graph part
+    sr_hi: float
+    dzr_tab: np.ndarray  # forward differences of zr_tab
 
 
 def _monotone_run(v: np.ndarray) -> slice:
@@ -126,8 +133,15 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     if sign < 0:
         yt, zt, s = yt[::-1], zt[::-1], s[::-1]
     run = _monotone_run(yt)
+    yt, zt, s = yt[run], zt[run], s[run]
+    # uniform lateral grid: the gap evaluation indexes it directly instead of searching
+    m = int(math.floor((yt[-1] - yt[0]) / _DENSE)) + 1
+    yr = yt[0] + _DENSE * np.arange(m)
+    zr = np.interp(yr, yt, zt)
+    sr = np.interp(yr, yt, s)
     return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
-                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yt[run], zt[run], s[run])
+                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr,
+                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
 
 
 # ---------------------------------------------------------------------- one side, many shifts
@@ -139,15 +153,37 @@ def _gap(sd: _Side, u, zw, y, c, s):
     """
     Y = sd.sign * (sd.e + u)
     Z = sd.r0 + zw
-    yt = y + Y * c - Z * s
-    zt = Y * s + Z * c
-    zr = np.interp(yt, sd.yr_tab, sd.zr_tab, left=np.inf, right=np.inf)
-    return zr - zt
+    x = (y + Y * c - Z * s - sd.yr_tab[0]) * (1.0 / _DENSE)
+    i = np.floor(x)
+    out = (i < 0) | (i > sd.yr_tab.size - 2)
+    i = np.clip(i, 0, sd.yr_tab.size - 2).astype(np.intp)
+    gap = sd.zr_tab[i] + (x - i) * sd.dzr_tab[i] - (Y * s + Z * c)
+    gap[out] = np.inf
+    return gap
+
+
+def _coarse_slice(sd: _Side, y, c, s) -> slice:
+    """The coarse wheel points that can lie above the rail for any of the shifts."""
+    margin = 3.0 + 40.0 * float(np.max(np.abs(s)))  # flange height * roll, plus slack [mm]
+    ends = []
+    for yr in (sd.yr_tab[0], sd.yr_tab[-1]):
+        # y_t = y + sign (e + u) c - (r0 + z) s  solved for u with z = 0
+        u = sd.sign * (yr - y + sd.r0 * s) / c - sd.e
+        ends.append(u)
+    lo = float(np.min(np.minimum(*ends))) - margin
+    hi = float(np.max(np.maximum(*ends))) + margin
+    i0 = int(np.searchsorted(sd.u_coarse, lo))
+    i1 = int(np.searchsorted(sd.u_coarse, hi, side="right"))
+    i0, i1 = max(0, i0 - 1), min(sd.u_coarse.size, i1 + 1)
+    if i1 - i0 < 3:
+        i0, i1 = max(0, min(i0, sd.u_coarse.size - 3)), min(sd.u_coarse.size, max(i1, 3))
+    return slice(i0, i1)
 
 
 def _candidates(sd: _Side, y, c, s, tolerance):
     """Coarse search: indices into ``u_coarse`` of up to MAX_CANDIDATES local minima, (n, K)."""
-    g = _gap(sd, sd.u_coarse[None, :], sd.zw_coarse[None, :], y[:, None], c[:, None], s[:, None])
+    sl = _coarse_slice(sd, y, c, s)
+    g = _gap(sd, sd.u_coarse[None, sl], sd.zw_coarse[None, sl], y[:, None], c[:, None], s[:, None])
     n, m = g.shape
     pad = np.full((n, 1), np.inf)
     left = np.concatenate((pad, g[:, :-1]), axis=1)
@@ -169,7 +205,7 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     idx, val = np.take_along_axis(idx, order, axis=1), np.take_along_axis(val, order, axis=1)
     # merge candidates in the same basin (closer than MERGE_DISTANCE to a better one)
     keep = np.isfinite(val)
-    upos = sd.u_coarse[idx]
+    upos = sd.u_coarse[sl][idx]
     for j in range(1, idx.shape[1]):
         close = np.zeros(n, dtype=bool)
         for i in range(j):
@@ -184,82 +220,87 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     if none.any():
         idx[none, 0] = np.argmin(np.where(finite, g, np.inf), axis=1)[none]
         keep[none, 0] = True
-    return idx, keep
+    return idx + sl.start, keep
 
 
-def _fine(sd: _Side, idx, y, c, s):
-    """Fine grid around each candidate plus a parabola: wheel canonical ``u`` (n, K)."""
+def _fine(sd: _Side, uc, y, c, s):
+    """Fine grid around candidates at coarse points ``uc`` plus a parabola: wheel canonical ``u``.
+
+    All arguments are 1-D of equal length (one entry per candidate).
+    """
     w = int(round(COARSE_STEP / FINE_STEP))
     off = FINE_STEP * np.arange(-w, w + 1)
-    u = sd.u_coarse[idx][..., None] + off  # (n, K, F)
-    u = np.clip(u, sd.u_tab[0], sd.u_tab[-1])
+    u = np.clip(uc[:, None] + off, sd.u_tab[0], sd.u_tab[-1])
     zw = np.interp(u, sd.u_tab, sd.zw_tab)
-    g = _gap(sd, u, zw, y[:, None, None], c[:, None, None], s[:, None, None])
-    j = np.argmin(g, axis=2)
-    j = np.clip(j, 1, off.size - 2)
-    g0 = np.take_along_axis(g, (j - 1)[..., None], 2)[..., 0]
-    g1 = np.take_along_axis(g, j[..., None], 2)[..., 0]
-    g2 = np.take_along_axis(g, (j + 1)[..., None], 2)[..., 0]
+    g = _gap(sd, u, zw, y[:, None], c[:, None], s[:, None])
+    j = np.clip(np.argmin(g, axis=1), 1, off.size - 2)
+    r = np.arange(u.shape[0])
+    g0, g1, g2 = g[r, j - 1], g[r, j], g[r, j + 1]
     with np.errstate(invalid="ignore", divide="ignore"):
         den = g0 - 2 * g1 + g2
         t = np.where(np.isfinite(den) & (den > 0), 0.5 * (g0 - g2) / den, 0.0)
     t = np.clip(t, -1.0, 1.0)
-    uj = np.take_along_axis(u, j[..., None], 2)[..., 0]
-    return np.clip(uj + t * FINE_STEP, sd.u_tab[0], sd.u_tab[-1])
+    return np.clip(u[r, j] + t * FINE_STEP, sd.u_tab[0], sd.u_tab[-1])
 
 
-def _wheel_track(sd: _Side, sw, y, c, s, nu=0):
-    """Wheel curve point (nu=0) or derivative vector (nu>0) at arc length ``sw`` in the track frame."""
-    yw, zw = sd.wheel.curve(sw, nu)
-    if nu == 0:
-        Y, Z = sd.sign * (sd.e + yw), sd.r0 + zw
-        return y + Y * c - Z * s, Y * s + Z * c
-    Y, Z = sd.sign * yw, zw
-    return Y * c - Z * s, Y * s + Z * c
+def _wheel_jet(sd: _Side, sw, y, c, s):
+    """Wheel point, tangent and second-derivative vectors at arc length ``sw``, track frame."""
+    yw, zw, y1, z1, y2, z2 = sd.wheel.curve_jet(sw)
+    g = sd.sign
+    Y, Z = g * (sd.e + yw), sd.r0 + zw
+    return ((y + Y * c - Z * s, Y * s + Z * c),
+            (g * y1 * c - z1 * s, g * y1 * s + z1 * c),
+            (g * y2 * c - z2 * s, g * y2 * s + z2 * c))
 
 
-def _rail_track(sd: _Side, sr, nu=0):
-    yr, zr = sd.rail.curve(sr, nu)
-    if nu == 0:
-        return sd.placement.to_track(yr, zr, sd.sign)
-    return sd.placement.direction_to_track(yr, zr, sd.sign)
+def _rail_jet(sd: _Side, sr):
+    yr, zr, y1, z1, y2, z2 = sd.rail.curve_jet(sr)
+    pl, g = sd.placement, sd.sign
+    return pl.to_track(yr, zr, g), pl.direction_to_track(y1, z1, g), pl.direction_to_track(y2, z2, g)
 
 
-def _polish(sd: _Side, u, y, c, s, iterations=4):
+def _start(sd: _Side, u, y, c, s):
+    """Arc lengths on wheel and rail to start the polish from wheel canonical ``u``."""
+    sw = np.interp(u, sd.u_tab, sd.sw_tab)
+    zw = np.interp(u, sd.u_tab, sd.zw_tab)
+    Y, Z = sd.sign * (sd.e + u), sd.r0 + zw
+    sr = np.interp(y + Y * c - Z * s, sd.yr_tab, sd.sr_tab)
+    return sw, sr
+
+
+def _polish(sd: _Side, sw, sr, y, c, s, iterations):
     """Newton's method for the common tangent on the exact curves.
 
     Unknowns: wheel and rail arc lengths.  Equations: equal lateral position in the
-    track frame, and parallel tangents (zero cross product).
+    track frame, and parallel tangents (zero cross product).  Returns the arc lengths
+    and the gap ``z_rail - z_wheel`` there (wheelset centre at ``z = 0``).
     """
-    sw = np.interp(u, sd.u_tab, sd.sw_tab)
-    wy, wz = _wheel_track(sd, sw, y, c, s)
-    sr = np.interp(wy, sd.yr_tab, sd.sr_tab)
     sw_max, sr_max = sd.wheel.arc_length[-1], sd.rail.arc_length[-1]
-    sw0, sr0 = sw, sr
+    sw0 = sw
     for _ in range(iterations):
-        wy, wz = _wheel_track(sd, sw, y, c, s)
-        ty_w, tz_w = _wheel_track(sd, sw, y, c, s, 1)
-        ay_w, az_w = _wheel_track(sd, sw, y, c, s, 2)
-        ry, rz = _rail_track(sd, sr)
-        ty_r, tz_r = _rail_track(sd, sr, 1)
-        ay_r, az_r = _rail_track(sd, sr, 2)
+        (wy, wz), (ty_w, tz_w), (ay_w, az_w) = _wheel_jet(sd, sw, y, c, s)
+        (ry, rz), (ty_r, tz_r), (ay_r, az_r) = _rail_jet(sd, sr)
         f1 = wy - ry
         f2 = ty_w * tz_r - tz_w * ty_r
         j11, j12 = ty_w, -ty_r
         j21 = ay_w * tz_r - az_w * ty_r
         j22 = ty_w * az_r - tz_w * ay_r
-        det = j11 * j22 - j12 * j21
-        with np.errstate(invalid="ignore", divide="ignore"):
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            det = j11 * j22 - j12 * j21
             dsw = (f1 * j22 - f2 * j12) / det
             dsr = (j11 * f2 - j21 * f1) / det
-        ok = np.isfinite(dsw) & np.isfinite(dsr)
-        sw = np.where(ok, np.clip(sw - np.where(ok, dsw, 0), 0.0, sw_max), sw)
-        sr = np.where(ok, np.clip(sr - np.where(ok, dsr, 0), 0.0, sr_max), sr)
-    # fall back to the grid estimate where Newton wandered off (more than a fine cell away)
-    bad = (np.abs(sw - sw0) > 2 * COARSE_STEP) | ~np.isfinite(sw) | ~np.isfinite(sr)
-    sw = np.where(bad, sw0, sw)
-    sr = np.where(bad, np.interp(_wheel_track(sd, sw0, y, c, s)[0], sd.yr_tab, sd.sr_tab), sr)
-    return sw, sr
+        ok = np.isfinite(dsw) & np.isfinite(dsr) & (np.abs(dsw) < 2 * COARSE_STEP)
+        sw = np.where(ok, np.clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
+        sr = np.where(ok, np.clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
+    # fall back to the grid estimate where Newton wandered off (more than a coarse cell away)
+    bad = np.abs(sw - sw0) > 2 * COARSE_STEP
+    if bad.any():
+        sw = np.where(bad, sw0, sw)
+        wy = _wheel_jet(sd, sw, y, c, s)[0][0]
+        sr = np.where(bad, np.interp(wy, sd.yr_tab, sd.sr_tab), sr)
+    (wy, wz), (ty_w, tz_w), _ = _wheel_jet(sd, sw, y, c, s)
+    (ry, rz), _, _ = _rail_jet(sd, sr)
+    return sw, sr, rz - wz, (wy, wz, ty_w, tz_w)
 
 
 @dataclass
@@ -270,68 +311,134 @@ class _SideState:
     ddelta: np.ndarray  # d delta / d roll
     sw: np.ndarray  # (n, K) wheel arc length of each candidate
     sr: np.ndarray
+    keep: np.ndarray  # (n, K) candidate exists
     gap: np.ndarray  # (n, K), inf where no candidate
     primary: np.ndarray  # (n,) index of the primary candidate
     edge: np.ndarray  # (n,) primary contact at the end of the data
 
+    def take(self, rows) -> "_SideState":
+        return _SideState(*(getattr(self, f.name)[rows] for f in fields(self)))
 
-def _solve_side(sd: _Side, y, phi, tolerance) -> _SideState:
+    def put(self, rows, other: "_SideState") -> None:
+        for f in fields(self):
+            getattr(self, f.name)[rows] = getattr(other, f.name)
+
+
+def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) -> _SideState:
+    """Contact on one side at shifts ``y`` and roll ``phi``.
+
+    Without ``prev`` a full search (coarse, fine, polish); with ``prev`` only the polish
+    of the previous candidates (used once the roll angle has nearly converged).
+    """
     c, s = np.cos(phi), np.sin(phi)
-    idx, keep = _candidates(sd, y, c, s, tolerance)
-    u = _fine(sd, idx, y, c, s)
-    yy, cc, ss = y[:, None], c[:, None], s[:, None]
-    sw, sr = _polish(sd, u, yy, cc, ss)
-    wy, wz = _wheel_track(sd, sw, yy, cc, ss)
-    ry, rz = _rail_track(sd, sr)
-    gap = np.where(keep, rz - wz, np.inf)
+    if prev is None:
+        idx, keep = _candidates(sd, y, c, s, tolerance)
+        rk, ck = np.nonzero(keep)
+        u = _fine(sd, sd.u_coarse[idx[rk, ck]], y[rk], c[rk], s[rk])
+        sw0, sr0 = _start(sd, u, y[rk], c[rk], s[rk])
+        iterations = 4
+    else:
+        keep = prev.keep
+        rk, ck = np.nonzero(keep)
+        sw0, sr0 = prev.sw[rk, ck], prev.sr[rk, ck]
+        iterations = 3
+    swk, srk, gk, (wyk, wzk, tyk, tzk) = _polish(sd, sw0, sr0, y[rk], c[rk], s[rk], iterations)
+    shape = keep.shape
+    sw, sr, gap = np.zeros(shape), np.zeros(shape), np.full(shape, np.inf)
+    wy, wz, ty, tz = np.zeros(shape), np.zeros(shape), np.ones(shape), np.zeros(shape)
+    sw[rk, ck], sr[rk, ck], gap[rk, ck] = swk, srk, gk
+    wy[rk, ck], wz[rk, ck], ty[rk, ck], tz[rk, ck] = wyk, wzk, tyk, tzk
     prim = np.argmin(gap, axis=1)
-    take = lambda a: np.take_along_axis(a, prim[:, None], 1)[:, 0]  # noqa: E731
-    delta = take(gap)
-    ty, tz = _wheel_track(sd, take(sw), y, c, s, 1)
-    slope = tz / ty
-    ddelta = -slope * take(wz) - (take(wy) - y)
+    rows = np.arange(y.size)
+    delta = gap[rows, prim]
+    slope = tz[rows, prim] / ty[rows, prim]
+    ddelta = -slope * wz[rows, prim] - (wy[rows, prim] - y)
     # contact at the end of the wheel data or of the rail data is not a real contact
-    swp, srp = take(sw), take(sr)
-    wlo, whi = sd.wheel.s_at(np.array([sd.u_tab[0], sd.u_tab[-1]]))
-    edge = (swp <= wlo + EDGE_MARGIN) | (swp >= whi - EDGE_MARGIN)
-    rlo, rhi = np.min(sd.sr_tab), np.max(sd.sr_tab)
-    edge |= (srp <= rlo + EDGE_MARGIN) | (srp >= rhi - EDGE_MARGIN)
-    return _SideState(delta, ddelta, sw, sr, gap, prim, edge)
+    swp, srp = sw[rows, prim], sr[rows, prim]
+    edge = (swp <= sd.sw_tab[0] + EDGE_MARGIN) | (swp >= sd.sw_tab[-1] - EDGE_MARGIN)
+    edge |= (srp <= sd.sr_lo + EDGE_MARGIN) | (srp >= sd.sr_hi - EDGE_MARGIN)
+    return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
 
 
-def _solve(sides, y, roll: bool, tolerance):
-    """Both sides for shifts ``y``: roll angle and side states."""
+def _solve(sides, y, roll: bool, tolerance, phi0=None):
+    """Both sides for shifts ``y``: roll angle and side states.
+
+    Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ``) inside the bracket
+    [-0.1, 0.1] rad.  A Newton step that leaves the bracket, or does not halve ``|f|``
+    (a kink of ``f`` where one wheel has two contact points), is replaced by the
+    Illinois variant of regula falsi on the bracket.  Rows whose roll changes by less
+    than ``LOCAL_ROLL_STEP`` only polish the candidates already found; the others search
+    the whole profiles again.
+    """
     L, R = sides
     n = y.size
-    phi = np.zeros(n)
+    phi = np.zeros(n) if (phi0 is None or not roll) else np.clip(np.asarray(phi0, dtype=float), -0.09, 0.09)
+    sl = _solve_side(L, y, phi, tolerance)
+    sr_ = _solve_side(R, y, phi, tolerance)
     if not roll:
-        return phi, _solve_side(L, y, phi, tolerance), _solve_side(R, y, phi, tolerance)
-    lo = np.full(n, -0.1)
-    hi = np.full(n, 0.1)
+        return phi, sl, sr_
+    lo, hi = np.full(n, -0.1), np.full(n, 0.1)
+    flo, fhi = np.full(n, np.nan), np.full(n, np.nan)
+    side_prev = np.zeros(n, dtype=np.int8)  # which bracket end moved last (+1 lo, -1 hi)
+    f_prev = np.full(n, np.inf)
     active = np.arange(n)
-    for _ in range(60):
-        ya, pa = y[active], phi[active]
-        sl = _solve_side(L, ya, pa, tolerance)
-        sr_ = _solve_side(R, ya, pa, tolerance)
-        f = sr_.delta - sl.delta
-        fp = sr_.ddelta - sl.ddelta
+    cur_l, cur_r = sl, sr_
+    for it in range(80):
+        pa = phi[active]
+        f = cur_r.delta - cur_l.delta
+        fp = cur_r.ddelta - cur_l.ddelta
+        if it > 0:
+            sl.put(active, cur_l)
+            sr_.put(active, cur_r)
         done = np.abs(f) < ROLL_TOL
-        # f decreases with phi: f > 0 means the root is at larger phi
-        lo[active] = np.where(f > 0, np.maximum(lo[active], pa), lo[active])
-        hi[active] = np.where(f < 0, np.minimum(hi[active], pa), hi[active])
+        # update the bracket; Illinois: halve the stale end's value when one end moves twice
+        up = f > 0
+        sp = side_prev[active]
+        flo_a, fhi_a = flo[active], fhi[active]
+        fhi_a = np.where(up & (sp == 1), 0.5 * fhi_a, fhi_a)
+        flo_a = np.where(~up & (sp == -1), 0.5 * flo_a, flo_a)
+        lo[active] = np.where(up, pa, lo[active])
+        hi[active] = np.where(~up, pa, hi[active])
+        flo[active] = np.where(up, f, flo_a)
+        fhi[active] = np.where(~up, f, fhi_a)
+        side_prev[active] = np.where(up, 1, -1)
+        la, ha, fl, fh = lo[active], hi[active], flo[active], fhi[active]
         with np.errstate(invalid="ignore", divide="ignore"):
-            step = np.where(fp < 0, pa - f / fp, np.nan)
-        la, ha = lo[active], hi[active]
-        bisect = ~np.isfinite(step) | (step <= la) | (step >= ha)
-        new = np.where(bisect, 0.5 * (la + ha), step)
-        done |= np.abs(new - pa) < 1e-14
-        phi[active] = np.where(done, pa, new)
+            newton = np.where(fp < 0, pa - f / fp, np.nan)
+            falsi = np.where(np.isfinite(fl) & np.isfinite(fh), la - fl * (ha - la) / (fh - fl), 0.5 * (la + ha))
+        stall = np.abs(f) > 0.5 * f_prev[active]
+        use_newton = np.isfinite(newton) & (newton > la) & (newton < ha) & ~stall
+        new = np.where(use_newton, newton, falsi)
+        new = np.where((new > la) & (new < ha), new, 0.5 * (la + ha))
+        f_prev[active] = np.abs(f)
+        done |= (np.abs(new - pa) < 1e-15) | (ha - la < 1e-14)
+        if _DEBUG:  # pragma: no cover
+            print("it", it, active.size, int(done.sum()), int((~use_newton).sum()), float(np.max(np.abs(f))))
         if np.all(done):
             break
-        active = active[~done]
-    else:  # pragma: no cover - Newton with bisection always converges in 60 steps
+        move = ~done
+        small = np.abs(new[move] - pa[move]) < LOCAL_ROLL_STEP
+        active = active[move]
+        phi[active] = new[move]
+        rows_local, rows_full = active[small], active[~small]
+        parts_l, parts_r = [], []
+        if rows_local.size:
+            parts_l.append(_solve_side(L, y[rows_local], phi[rows_local], tolerance, sl.take(rows_local)))
+            parts_r.append(_solve_side(R, y[rows_local], phi[rows_local], tolerance, sr_.take(rows_local)))
+        if rows_full.size:
+            parts_l.append(_solve_side(L, y[rows_full], phi[rows_full], tolerance))
+            parts_r.append(_solve_side(R, y[rows_full], phi[rows_full], tolerance))
+        active = np.concatenate((rows_local, rows_full))
+        cur_l, cur_r = _concat(parts_l), _concat(parts_r)
+    else:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at {active.size} shift(s), e.g. y = {y[active[0]]:.4f} mm")
-    return phi, _solve_side(L, y, phi, tolerance), _solve_side(R, y, phi, tolerance)
+    return phi, sl, sr_
+
+
+def _concat(parts) -> _SideState:
+    if len(parts) == 1:
+        return parts[0]
+    return _SideState(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(_SideState)))
 
 
 # ---------------------------------------------------------------------- result
@@ -511,11 +618,7 @@ class ContactTable:
                 if name.endswith(suffix):
                     base = name[: -len(suffix)]
             unit = _UNITS.get(base, "")
-            if base.startswith("n_contacts"):
-                col = name
-            else:
-                col = f"{base}_{unit}{name[len(base):]}" if unit and base != name else (f"{name}_{unit}" if unit else name)
-            data[col] = getattr(self, name)
+            data[f"{name}_{unit}" if unit else name] = getattr(self, name)
         return pd.DataFrame(data)
 
     def to_csv(self, path, *, header: dict | None = None) -> None:
@@ -552,7 +655,7 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     yw, zw = sd.wheel.curve(sw)
     dyw, dzw = sd.wheel.curve(sw, 1)
     yr, zr = sd.rail.curve(sr)
-    wy, wz = _wheel_track(sd, sw, y, c, s)
+    (wy, wz), _, _ = _wheel_jet(sd, sw, y, c, s)
     gamma = -np.arctan2(dzw, dyw)
     r = sd.r0 + zw
     out["r"] = r
@@ -590,16 +693,34 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     return out
 
 
-def _evaluate(sides, y, roll, tolerance):
-    phi, sl, sr = _solve(sides, y, roll, tolerance)
+def _evaluate(sides, y, roll, tolerance, phi0=None):
+    """Solve the contact at shifts ``y``; returns roll, both side states and both sides' quantities.
+
+    For many shifts with roll, every ``_SEED_STRIDE``-th shift is solved first and its roll
+    angles, interpolated, start the solution at all shifts: most then need one full
+    search and a few polishing steps instead of several full searches.
+    """
+    if roll and phi0 is None and y.size > 4 * _SEED_STRIDE:
+        seed = np.unique(np.r_[np.arange(0, y.size, _SEED_STRIDE), y.size - 1])
+        phi_seed, _, _ = _solve(sides, y[seed], roll, tolerance)
+        phi0 = np.interp(y, y[seed], phi_seed)
+    phi, sl, sr = _solve(sides, y, roll, tolerance, phi0)
     ql = _quantities(sides[0], sl, y, phi, tolerance)
     qr = _quantities(sides[1], sr, y, phi, tolerance)
     return phi, sl, sr, ql, qr
 
 
-def _find_jumps(sides, y, ql, qr, roll, tolerance):
-    """Locate contact jumps by bisection (vectorised over all suspicious cells)."""
+def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
+    """Locate contact jumps (vectorised over all suspicious cells).
+
+    Each cell where a primary wheel contact point moves by more than ``JUMP_DETECT`` is
+    divided into ``JUMP_SUBDIVISION`` parts, the part with the largest movement kept, and
+    so on until the cell is ``JUMP_RESOLUTION`` wide.  A movement of more than
+    ``JUMP_CONFIRM`` across that last cell is a jump; anything less was a steep but
+    continuous migration.
+    """
     jumps = []
+    drg = qr["r"] - ql["r"]
     for side_name, q, k in (("left", ql, 0), ("right", qr, 1)):
         u = q["wheel_contact_y"]
         cells = np.flatnonzero(np.abs(np.diff(u)) > JUMP_DETECT)
@@ -607,28 +728,38 @@ def _find_jumps(sides, y, ql, qr, roll, tolerance):
             continue
         a, b = y[cells].astype(float), y[cells + 1].astype(float)
         ua, ub = u[cells], u[cells + 1]
+        da, db = drg[cells], drg[cells + 1]
+        pha, phb = phi[cells], phi[cells + 1]
+        frac = np.arange(1, JUMP_SUBDIVISION) / JUMP_SUBDIVISION
         while np.max(b - a) > JUMP_RESOLUTION:
-            mid = 0.5 * (a + b)
-            _, *_, qlm, qrm = _evaluate(sides, mid, roll, tolerance)
-            um = (qlm if k == 0 else qrm)["wheel_contact_y"]
-            to_a = np.abs(um - ua) < np.abs(um - ub)
-            a = np.where(to_a, mid, a)
-            ua = np.where(to_a, um, ua)
-            b = np.where(to_a, b, mid)
-            ub = np.where(to_a, ub, um)
+            pts = a[:, None] + (b - a)[:, None] * frac  # (cells, S-1)
+            guess = pha[:, None] + (phb - pha)[:, None] * frac
+            phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel())
+            phm = phm.reshape(pts.shape)
+            um = (qlm if k == 0 else qrm)["wheel_contact_y"].reshape(pts.shape)
+            dm = (qrm["r"] - qlm["r"]).reshape(pts.shape)
+            U = np.column_stack((ua, um, ub))
+            Yg = np.column_stack((a, pts, b))
+            D = np.column_stack((da, dm, db))
+            P = np.column_stack((pha, phm, phb))
+            j = np.argmax(np.abs(np.diff(U, axis=1)), axis=1)
+            r = np.arange(a.size)
+            a, b = Yg[r, j], Yg[r, j + 1]
+            ua, ub = U[r, j], U[r, j + 1]
+            da, db = D[r, j], D[r, j + 1]
+            pha, phb = P[r, j], P[r, j + 1]
         real = np.abs(ub - ua) > JUMP_CONFIRM
-        if not real.any():
-            continue
-        a, b, ua, ub = a[real], b[real], ua[real], ub[real]
-        _, *_, qla, qra = _evaluate(sides, a, roll, tolerance)
-        _, *_, qlb, qrb = _evaluate(sides, b, roll, tolerance)
-        dra = qra["r"] - qla["r"]
-        drb = qrb["r"] - qlb["r"]
-        for i in range(a.size):
+        for i in np.flatnonzero(real):
             jumps.append(ContactJump(float(0.5 * (a[i] + b[i])), side_name, float(ua[i]), float(ub[i]),
-                                     float(dra[i]), float(drb[i]), float(b[i] - a[i])))
+                                     float(da[i]), float(db[i]), float(b[i] - a[i])))
     jumps.sort(key=lambda j: j.y)
     return tuple(jumps)
+
+
+def _has_contact(sd: _Side, y) -> bool:
+    """Whether any rail lies below the wheel at some of the shifts ``y`` (no roll)."""
+    g = _gap(sd, sd.u_coarse[None, :], sd.zw_coarse[None, :], np.asarray(y)[:, None], 1.0, 0.0)
+    return bool(np.isfinite(g).any(axis=1).any())
 
 
 def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float = DEFAULT_TOLERANCE,
@@ -676,7 +807,15 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
     if not (np.isfinite(tolerance) and tolerance >= 0):
         raise ContactError(f"the multiple-contact tolerance must be >= 0 mm, got {tolerance!r}")
     sides = (_prepare_side(setup, "left"), _prepare_side(setup, "right"))
-    phi, sl, sr, ql, qr = _evaluate(sides, y, roll, tolerance)
+    try:
+        phi, sl, sr, ql, qr = _evaluate(sides, y, roll, tolerance)
+    except NoContactError as exc:
+        # contact at some shifts but not at others: the shift range is too wide
+        for sd in sides:
+            if _has_contact(sd, y):
+                raise ShiftRangeError(f"{exc}; the wheel runs off the rail within the requested shifts "
+                                      f"({y[0]:g} ... {y[-1]:g} mm): reduce the shift range (--y)") from None
+        raise
     for st, sd in ((sl, sides[0]), (sr, sides[1])):
         if st.edge.any():
             i = int(np.flatnonzero(st.edge)[0])
@@ -684,7 +823,7 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
                 f"at shift y = {y[i]:.4f} mm the {sd.name} contact point reaches the end of the profile data "
                 f"({sd.wheel.label} on {sd.rail.label}); reduce the shift range (--y) or supply wider profiles"
             )
-    jumps = _find_jumps(sides, y, ql, qr, roll, tolerance) if (refine_jumps and y.size > 1) else ()
+    jumps = _find_jumps(sides, y, phi, ql, qr, roll, tolerance) if (refine_jumps and y.size > 1) else ()
     cols = {}
     for side_name, q in (("left", ql), ("right", qr)):
         for k, v in q.items():

@@ -185,7 +185,7 @@ class Profile:
             return self
         other = replace(self, side=side)
         # same points, same curve: share the (possibly expensive) spline fit
-        for key in ("arc_length", "_splines", "_graph"):
+        for key in ("arc_length", "_splines", "_graph", "_pp"):
             if key in self.__dict__:
                 other.__dict__[key] = self.__dict__[key]
         return other
@@ -254,6 +254,32 @@ class Profile:
         sy, sz, _ = self._splines
         s = np.asarray(s, dtype=float)
         return sy(s, nu), sz(s, nu)
+
+    @cached_property
+    def _pp(self):
+        """Breakpoints and stacked cubic coefficients (4, n-1, 2) of ``(y(s), z(s))``."""
+        from scipy.interpolate import PPoly
+
+        sy, sz, _ = self._splines
+        py = sy if isinstance(sy, PPoly) else PPoly.from_spline(sy)
+        pz = sz if isinstance(sz, PPoly) else PPoly.from_spline(sz)
+        if not np.array_equal(py.x, pz.x):  # pragma: no cover - both splines share the knots
+            raise ProfileError(f"{self.label}: internal spline knots differ")
+        x = np.ascontiguousarray(py.x)
+        c = np.ascontiguousarray(np.stack((py.c, pz.c), axis=-1))
+        return x, c
+
+    def curve_jet(self, s) -> tuple[np.ndarray, ...]:
+        """``(y, z, y', z', y'', z'')`` at arc length ``s`` in one pass (fast path for the contact search)."""
+        x, c = self._pp
+        s = np.asarray(s, dtype=float)
+        i = np.clip(np.searchsorted(x, s, side="right") - 1, 0, x.size - 2)
+        t = (s - x[i])[..., None]
+        c3, c2, c1, c0 = c[0, i], c[1, i], c[2, i], c[3, i]
+        v = ((c3 * t + c2) * t + c1) * t + c0
+        d1 = (3.0 * c3 * t + 2.0 * c2) * t + c1
+        d2 = 6.0 * c3 * t + 2.0 * c2
+        return v[..., 0], v[..., 1], d1[..., 0], d1[..., 1], d2[..., 0], d2[..., 1]
 
     def resample(self, spacing: float) -> "Profile":
         """Points on the smooth curve at equal arc-length ``spacing`` [mm].
