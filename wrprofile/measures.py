@@ -1,0 +1,821 @@
+"""Profile measures: wheel flange measures, rail head measures and profile comparison.
+
+All functions take a :class:`~wrprofile.profile.Profile` in the canonical frame
+(``docs/conventions.md``, ``../shared/spec/methods.md`` §1.1) and work on its smooth
+curve (``Profile.curve``), never on header values of the file it came from.
+
+Wheels (``methods.md`` §1.4, EN 15313 quantities as profile gauges measure them):
+
+* flange height ``Sh = z(flange tip) - z(taping line)``;
+* flange thickness ``Sd`` = lateral distance from the flange back to the flank point
+  10 mm radially outside the taping line (``z = z_taping + 10``);
+* ``qR`` = lateral distance between the ``Sd`` point and the flank point 2 mm from the
+  flange tip (``z = z_tip - 2``);
+* the maximum flank angle between the flange tip and the taping line.
+
+The flange tip is the point of largest ``z`` (largest radius) of the curve.  The
+**flange-back reference** is a named, switchable choice (:data:`FLANGE_BACK_REFERENCES`):
+
+* ``"face"``: the innermost lateral point (smallest ``y``) of the curve between its
+  start and the flange tip, i.e. where the reference face of a profile gauge touches
+  the flange back.  It is accepted only when the curve is within
+  :data:`FLANGE_BACK_FACE_MAX_TILT` of vertical there (the data reach the face);
+* ``"frame"``: ``y = -taping_line_offset`` (-70 mm), where the canonical frame puts the
+  flange back (``methods.md`` §1.1; readers align MiniProf data with X = 0 at the face);
+* ``"auto"`` (default): ``"face"`` when the data reach the face, else ``"frame"``.
+
+The taping line lies ``taping_line_offset`` (70 mm) field-side of the flange back.  For
+an aligned profile (S1002, a converted MiniProf wheel) both references give
+``y = -70`` and the taping line at ``y = 0``.
+
+Rails (``methods.md`` §1.3, ``profiles.md`` §3.3): the highest point (smallest ``z``),
+the gauge point (the gauge-face point nearest the track centre, i.e. smallest ``y``,
+between the top and ``depth`` below it), the head width where the side slopes reach
+the flank inclination 1:n (EN 13674-1 nominal head width, e.g. 72 mm for 60E1) and the
+width at a depth below the top.
+
+Any two profiles: normal distances from the points of one to the smooth curve of the
+other and the area between the curves (wear area) over their common lateral range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Literal, NamedTuple
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+from scipy.spatial import cKDTree
+
+from wrprofile.errors import ConventionError, ProfileError, ProfileKindError
+from wrprofile.profile import Profile
+
+__all__ = [
+    "FlangeBackReference",
+    "FLANGE_BACK_REFERENCES",
+    "TAPING_LINE_OFFSET",
+    "SD_HEIGHT",
+    "QR_TIP_DISTANCE",
+    "GAUGE_DEPTH",
+    "FLANK_INCLINATION",
+    "FLANGE_BACK_FACE_MAX_TILT",
+    "FLANK_ANGLE_TOLERANCE",
+    "WheelMeasures",
+    "wheel_measures",
+    "flange_height",
+    "flange_thickness",
+    "flange_slope_qr",
+    "max_flange_angle",
+    "RailMeasures",
+    "rail_measures",
+    "highest_point",
+    "GaugePoint",
+    "gauge_point",
+    "head_width",
+    "head_width_at_depth",
+    "FitMode",
+    "FIT_MODES",
+    "ProfileComparison",
+    "compare_profiles",
+]
+
+FlangeBackReference = Literal["auto", "face", "frame"]
+#: Flange-back references of the wheel measures (see the module docstring).
+FLANGE_BACK_REFERENCES: tuple[str, ...] = ("auto", "face", "frame")
+#: Lateral distance flange back -> taping line [mm] (EN 13715 / EN 15313; ``methods.md`` §1.3).
+TAPING_LINE_OFFSET = 70.0
+#: Height above the taping line of the ``Sd`` point [mm] (EN 15313; ``methods.md`` §1.4).
+SD_HEIGHT = 10.0
+#: Distance below the flange tip of the ``qR`` point [mm] (EN 15313; ``methods.md`` §1.4).
+QR_TIP_DISTANCE = 2.0
+#: Gauge measuring depth below the top of rail [mm] (EN 13848-1; ``methods.md`` §1.3).
+GAUGE_DEPTH = 14.0
+#: Head flank inclination 1:n of the EN 13674-1 heads (49E1: 17.2) [-] (``profiles.md`` §3.2).
+FLANK_INCLINATION = 20.0
+#: Largest angle from vertical of the curve at the innermost point for it to count as
+#: the flange-back face [rad] (3°: the R20.5 rounding of S1002 is that steep only within
+#: 0.03 mm of its vertical tangent).
+FLANGE_BACK_FACE_MAX_TILT = math.radians(3.0)
+
+#: Tolerance on the flank angle for :func:`head_width` [rad]: a side has reached the
+#: flank inclination where its angle is within this of ``atan(n)``.  Exact equality is
+#: ill-conditioned (the angle *equals* ``atan(n)`` all along a straight flank, so any
+#: ripple of the curve moves an exact crossing along the flank); on an EN 13674 head the
+#: tolerance places the points 0.0013 mm of arc, 7e-5 mm laterally, before the tangency.
+FLANK_ANGLE_TOLERANCE = 1e-4
+
+#: Arc-length step of the dense scan of the curve before root refinement [mm].
+_SCAN_DS = 0.02
+_XTOL = 1e-12
+
+
+# ============================================================================ helpers
+class _Scan:
+    """Dense samples of a profile curve with first derivatives, and exact refinement."""
+
+    def __init__(self, profile: Profile, ds: float = _SCAN_DS):
+        self.profile = profile
+        self.length = float(profile.arc_length[-1])
+        n = max(int(math.ceil(self.length / ds)) + 1, 2 * profile.n_points)
+        self.s = np.linspace(0.0, self.length, n)
+        self.y, self.z = profile.curve(self.s)
+        self.dy, self.dz = profile.curve(self.s, 1)
+
+    def point(self, s: float) -> tuple[float, float]:
+        y, z = self.profile.curve(s)
+        return float(y), float(z)
+
+    def tangent(self, s: float) -> tuple[float, float]:
+        dy, dz = self.profile.curve(s, 1)
+        return float(dy), float(dz)
+
+    def index(self, s: float) -> int:
+        return int(np.clip(np.searchsorted(self.s, s), 0, self.s.size - 1))
+
+    def crossing(self, f, values: np.ndarray, i0: int, i1: int, *, forward: bool) -> float | None:
+        """First root of ``f(s)`` scanning from index ``i0`` towards ``i1`` (``values = f(self.s)``)."""
+        lo, hi = (i0, i1) if i0 <= i1 else (i1, i0)
+        v = values[lo : hi + 1]
+        sgn = np.sign(v)
+        zero = np.flatnonzero(sgn == 0)
+        change = np.flatnonzero(sgn[:-1] * sgn[1:] < 0)
+        cands = [(lo + k, lo + k) for k in zero] + [(lo + k, lo + k + 1) for k in change]
+        if not cands:
+            return None
+        a, b = min(cands) if forward else max(cands)
+        if a == b:
+            return float(self.s[a])
+        return float(brentq(f, self.s[a], self.s[b], xtol=_XTOL))
+
+    def extremum(self, values: np.ndarray, i0: int, i1: int, f, *, maximum: bool) -> float:
+        """Arc length of the extremum of ``f`` on ``[s[i0], s[i1]]`` (dense scan, then bounded refinement)."""
+        lo, hi = min(i0, i1), max(i0, i1)
+        seg = values[lo : hi + 1]
+        k = lo + int(np.argmax(seg) if maximum else np.argmin(seg))
+        a, b = self.s[max(k - 1, lo)], self.s[min(k + 1, hi)]
+        if b <= a:
+            return float(self.s[k])
+        g = (lambda t: -float(f(t))) if maximum else (lambda t: float(f(t)))
+        res = minimize_scalar(g, bounds=(a, b), method="bounded", options={"xatol": 1e-10})
+        best = min((res.x, a, b, self.s[k]), key=g)
+        return float(best)
+
+
+def _check_depth(value: float, what: str) -> float:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ProfileError(f"{what} must be a positive number of mm, got {value!r}")
+    return float(value)
+
+
+def _need_kind(profile: Profile, kind: str, what: str) -> None:
+    if profile.kind != kind:
+        raise ProfileKindError(f"{profile.label}: {what} needs a {kind} profile, got a {profile.kind}")
+
+
+# ============================================================================ wheels
+@dataclass(frozen=True)
+class WheelMeasures:
+    """EN 15313 flange measures of a wheel profile (``methods.md`` §1.4).
+
+    Attributes
+    ----------
+    flange_height : float
+        ``Sh = z_tip - z_taping`` [mm].
+    flange_thickness : float
+        ``Sd = y_Sd - y_back`` [mm].
+    qr : float
+        ``qR = y_Sd - y_qR`` [mm].
+    max_flange_angle : float
+        Largest flank angle ``atan(-dz/dy)`` between the flange tip and the taping line [rad].
+    flange_tip_y, flange_tip_z : float
+        Flange tip (largest ``z``) [mm].
+    flange_back_y : float
+        Flange-back reference [mm].
+    flange_back_reference : {"face", "frame"}
+        Which reference was used (``"auto"`` resolved).
+    taping_line_y, taping_line_z : float
+        Taping line, ``flange_back_y + taping_line_offset``, and ``z`` there [mm].
+    sd_point_y, qr_point_y : float
+        Flank points at ``z_taping + 10`` and ``z_tip - 2`` [mm].
+    max_flange_angle_y : float
+        Where the flank angle is largest [mm].
+    """
+
+    flange_height: float
+    flange_thickness: float
+    qr: float
+    max_flange_angle: float
+    flange_tip_y: float
+    flange_tip_z: float
+    flange_back_y: float
+    flange_back_reference: str
+    taping_line_y: float
+    taping_line_z: float
+    sd_point_y: float
+    qr_point_y: float
+    max_flange_angle_y: float
+
+    @property
+    def max_flange_angle_deg(self) -> float:
+        """Maximum flank angle [deg] (for display)."""
+        return math.degrees(self.max_flange_angle)
+
+    def as_dict(self) -> dict[str, float | str]:
+        """Values keyed with unit suffixes (``flange_height_mm``, ``max_flange_angle_rad`` ...)."""
+        out: dict[str, float | str] = {}
+        for k, v in asdict(self).items():
+            if k == "flange_back_reference":
+                out[k] = v
+            elif k == "max_flange_angle":
+                out["max_flange_angle_rad"] = v
+                out["max_flange_angle_deg"] = self.max_flange_angle_deg
+            else:
+                out[f"{k}_mm"] = v
+        return out
+
+
+def _check_reference(flange_back: str) -> None:
+    if flange_back not in FLANGE_BACK_REFERENCES:
+        raise ProfileError(f"flange_back must be one of {FLANGE_BACK_REFERENCES}, got {flange_back!r}")
+
+
+def wheel_measures(
+    profile: Profile,
+    *,
+    flange_back: FlangeBackReference = "auto",
+    taping_line_offset: float = TAPING_LINE_OFFSET,
+) -> WheelMeasures:
+    """Flange height, flange thickness, qR and maximum flank angle of a wheel.
+
+    Parameters
+    ----------
+    profile : Profile
+        Wheel profile in the canonical frame (flange at negative ``y``).
+    flange_back : {"auto", "face", "frame"}
+        Flange-back reference (module docstring); ``"auto"`` uses the face when the
+        data reach it.
+    taping_line_offset : float
+        Flange back -> taping line [mm] (70 mm, EN 13715).
+
+    Returns
+    -------
+    WheelMeasures
+
+    Raises
+    ------
+    ProfileKindError
+        Not a wheel.
+    ConventionError
+        The largest ``z`` (flange tip) is not on the flange side of the taping line.
+    ProfileError
+        ``flange_back="face"`` but the data do not reach the face; the flank does not
+        reach the ``Sd`` or ``qR`` heights; unknown ``flange_back``.
+
+    References
+    ----------
+    EN 15313 (flange measures Sh, Sd, qR); ``methods.md`` §1.4; ``profiles.md`` §2.3
+    (S1002: Sh 28.000, Sd 32.500, qR 10.793816, 70.0°).
+    """
+    _need_kind(profile, "wheel", "wheel_measures")
+    _check_reference(flange_back)
+    offset = _check_depth(taping_line_offset, "taping_line_offset")
+    sc = _Scan(profile)
+    label = profile.label
+
+    # flange tip: largest z (largest radius) of the curve
+    i_tip = int(np.argmax(sc.z))
+    s_tip = sc.extremum(sc.z, 0, sc.s.size - 1, lambda t: profile.curve(t)[1], maximum=True)
+    y_tip, z_tip = sc.point(s_tip)
+
+    # flange back
+    ref = flange_back
+    s_in = sc.extremum(sc.y, 0, i_tip, lambda t: profile.curve(t)[0], maximum=False)
+    y_in, _ = sc.point(s_in)
+    ty, tz = sc.tangent(s_in)
+    tilt = math.atan2(abs(ty), abs(tz))
+    face_ok = tilt <= FLANGE_BACK_FACE_MAX_TILT
+    if ref == "auto":
+        ref = "face" if face_ok else "frame"
+    if ref == "face" and not face_ok:
+        raise ProfileError(
+            f"{label}: the data do not reach the flange-back face (the curve at its innermost point "
+            f"y={y_in:.3f} mm is {math.degrees(tilt):.1f}° from vertical, more than "
+            f"{math.degrees(FLANGE_BACK_FACE_MAX_TILT):g}°); use flange_back='frame' (flange back at y=-{offset:g} mm)"
+        )
+    y_back = y_in if ref == "face" else -offset
+    y_tl = y_back + offset
+    if not (y_tip < y_tl):
+        raise ConventionError(
+            f"{label}: the flange tip (largest z, at y={y_tip:.3f} mm) is not on the flange side of the taping line "
+            f"(y={y_tl:.3f} mm); the wheel is mirrored or upside down - check its convention"
+        )
+    lo, hi = profile.band
+    if not (lo <= y_tl <= hi):
+        raise ProfileError(
+            f"{label}: the taping line y={y_tl:.3f} mm is outside the profile's running band [{lo:.3f}, {hi:.3f}] mm"
+        )
+    s_tl = float(profile.s_at(y_tl))
+    z_tl = float(profile.curve(s_tl)[1])
+    i_tl = sc.index(s_tl)
+
+    def flank_point(z_level: float, what: str) -> float:
+        f = lambda t: float(profile.curve(t)[1]) - z_level  # noqa: E731
+        s = sc.crossing(f, sc.z - z_level, i_tip, i_tl, forward=True)
+        if s is None:
+            raise ProfileError(
+                f"{label}: the flange flank does not reach the {what} height z={z_level:.3f} mm between the flange "
+                f"tip (z={z_tip:.3f}) and the taping line (z={z_tl:.3f})"
+            )
+        return sc.point(s)[0]
+
+    y_sd = flank_point(z_tl + SD_HEIGHT, "Sd")
+    y_qr = flank_point(z_tip - QR_TIP_DISTANCE, "qR")
+
+    # flank angle atan2(-z', y') between tip and taping line
+    ang = np.arctan2(-sc.dz, sc.dy)
+    s_ang = sc.extremum(
+        ang, i_tip, i_tl, lambda t: math.atan2(-sc.tangent(t)[1], sc.tangent(t)[0]), maximum=True
+    )
+    dy, dz = sc.tangent(s_ang)
+    return WheelMeasures(
+        flange_height=z_tip - z_tl,
+        flange_thickness=y_sd - y_back,
+        qr=y_sd - y_qr,
+        max_flange_angle=math.atan2(-dz, dy),
+        flange_tip_y=y_tip,
+        flange_tip_z=z_tip,
+        flange_back_y=y_back,
+        flange_back_reference=ref,
+        taping_line_y=y_tl,
+        taping_line_z=z_tl,
+        sd_point_y=y_sd,
+        qr_point_y=y_qr,
+        max_flange_angle_y=sc.point(s_ang)[0],
+    )
+
+
+def flange_height(profile: Profile, **kwargs) -> float:
+    """Flange height ``Sh`` [mm] (EN 15313; ``methods.md`` §1.4); keywords of :func:`wheel_measures`."""
+    return wheel_measures(profile, **kwargs).flange_height
+
+
+def flange_thickness(profile: Profile, **kwargs) -> float:
+    """Flange thickness ``Sd`` [mm] (EN 15313; ``methods.md`` §1.4); keywords of :func:`wheel_measures`."""
+    return wheel_measures(profile, **kwargs).flange_thickness
+
+
+def flange_slope_qr(profile: Profile, **kwargs) -> float:
+    """Flange slope measure ``qR`` [mm] (EN 15313; ``methods.md`` §1.4); keywords of :func:`wheel_measures`."""
+    return wheel_measures(profile, **kwargs).qr
+
+
+def max_flange_angle(profile: Profile, **kwargs) -> float:
+    """Maximum flank angle [rad] (S1002: 70.0°, ``profiles.md`` §2.1); keywords of :func:`wheel_measures`."""
+    return wheel_measures(profile, **kwargs).max_flange_angle
+
+
+# ============================================================================ rails
+def _top(sc: _Scan) -> float:
+    return sc.extremum(sc.z, 0, sc.s.size - 1, lambda t: sc.profile.curve(t)[1], maximum=False)
+
+
+def highest_point(profile: Profile) -> tuple[float, float]:
+    """The highest point (smallest ``z``) of the curve, ``(y, z)`` [mm].
+
+    For an upright EN 13674 rail it is ``(0, 0)``; for 60E1 rotated 1:40 about the
+    crown it is at ``y = +7.4977`` mm, ``z = -0.093706`` mm (``methods.md`` §1.3).
+    """
+    sc = _Scan(profile)
+    return sc.point(_top(sc))
+
+
+def _depth_crossings(sc: _Scan, s_top: float, depth: float) -> tuple[float, float]:
+    p = sc.profile
+    z_lim = sc.point(s_top)[1] + depth
+    f = lambda t: float(p.curve(t)[1]) - z_lim  # noqa: E731
+    v = sc.z - z_lim
+    i_top = sc.index(s_top)
+    sg = sc.crossing(f, v, 0, i_top, forward=False)
+    sf = sc.crossing(f, v, i_top, sc.s.size - 1, forward=True)
+    if sg is None or sf is None:
+        side = "gauge" if sg is None else "field"
+        raise ProfileError(
+            f"{p.label}: the {side} side of the profile does not reach {depth:g} mm below its highest point "
+            f"(z={z_lim - depth:.3f} mm); the data end too high"
+        )
+    return sg, sf
+
+
+class GaugePoint(NamedTuple):
+    """A gauge point ``(y, z)`` [mm]; ``float(point)`` is its lateral position ``y``."""
+
+    y: float
+    z: float
+
+    def __float__(self) -> float:
+        return float(self.y)
+
+
+def gauge_point(profile: Profile, depth: float = GAUGE_DEPTH) -> GaugePoint:
+    """The gauge point ``(y, z)`` of a rail [mm].
+
+    The point of the gauge face nearest the track centre (smallest ``y`` in the
+    canonical right-rail frame) between the highest point of the rail and ``depth``
+    below it (``methods.md`` §1.3).  Use it on the rail as laid (inclined).
+
+    Parameters
+    ----------
+    profile : Profile
+        Rail in the canonical frame (gauge face at negative ``y``).
+    depth : float
+        Gauge measuring depth below the top [mm] (14 mm, EN 13848-1).
+
+    Returns
+    -------
+    GaugePoint
+        ``(y, z)`` [mm] (a named tuple; ``float()`` of it gives ``y``).  Upright 60E1: ``y = -35.9813``; at 1:40 (rotated about the
+        crown) ``-35.5347``; at 1:20 ``-35.0122`` (``methods.md`` §1.3).
+    """
+    _need_kind(profile, "rail", "gauge_point")
+    depth = _check_depth(depth, "gauge depth")
+    sc = _Scan(profile)
+    s_top = _top(sc)
+    s_d, _ = _depth_crossings(sc, s_top, depth)
+    i_d, i_top = sc.index(s_d), sc.index(s_top)
+    s = sc.extremum(sc.y, i_d, i_top, lambda t: profile.curve(t)[0], maximum=False)
+    if sc.point(s_d)[0] <= sc.point(s)[0]:
+        s = s_d
+    return GaugePoint(*sc.point(s))
+
+
+def head_width_at_depth(profile: Profile, depth: float = GAUGE_DEPTH) -> float:
+    """Width of the rail head ``depth`` below its highest point [mm].
+
+    The lateral distance between the gauge-side and field-side points of the curve at
+    ``z = z_top + depth`` (60E1 at 14 mm: 71.96267 mm, ``profiles.md`` §3.3).
+    """
+    _need_kind(profile, "rail", "head_width_at_depth")
+    depth = _check_depth(depth, "depth")
+    sc = _Scan(profile)
+    sg, sf = _depth_crossings(sc, _top(sc), depth)
+    return sc.point(sf)[0] - sc.point(sg)[0]
+
+
+def head_width(
+    profile: Profile, *, flank_inclination: float = FLANK_INCLINATION, angle_tolerance: float = FLANK_ANGLE_TOLERANCE
+) -> float:
+    """Nominal head width of an upright rail [mm].
+
+    The lateral distance between the two points, one on each side of the highest
+    point, where the side of the head first becomes as steep as the head flank
+    inclination 1:n (``|dz/dy| = n``, to within ``angle_tolerance``) going outwards
+    from the top.  On an EN 13674-1
+    head these are the tangency points of the last arc with the straight flank, so the
+    result is the nominal head width (60E1: 71.99962 for the nominal 72 mm; 54E1
+    70.00012, ``profiles.md`` §3.3).  On a measured rail it is the width where the
+    flank proper begins.  The slope is measured in the profile's own frame: rotate an
+    inclined rail upright first (``Profile.rotated(-a)``).
+
+    Parameters
+    ----------
+    profile : Profile
+        Upright rail in the canonical frame.
+    flank_inclination : float
+        ``n`` of the flank inclination 1:n [-] (20 for 60E1, 54E1, 60E2, 56E1; 17.2 for
+        49E1).
+    angle_tolerance : float
+        A side counts as having reached 1:n where its angle from the horizontal is at
+        least ``atan(n) - angle_tolerance`` [rad] (:data:`FLANK_ANGLE_TOLERANCE`).
+
+    Raises
+    ------
+    ProfileError
+        A side never becomes that steep (an inclined or worn rail, or data ending
+        above the flank).
+    """
+    _need_kind(profile, "rail", "head_width")
+    n = _check_depth(flank_inclination, "flank_inclination")
+    sc = _Scan(profile)
+    s_top = _top(sc)
+    i_top = sc.index(s_top)
+    if not (isinstance(angle_tolerance, (int, float)) and 0 <= angle_tolerance < 0.1):
+        raise ProfileError(f"angle_tolerance must be a number of radians in [0, 0.1), got {angle_tolerance!r}")
+    target = math.atan(n) - angle_tolerance
+    steep = np.arctan2(np.abs(sc.dz), sc.dy) - target
+
+    def f(t):
+        dy, dz = sc.tangent(t)
+        return math.atan2(abs(dz), dy) - target
+
+    sg = sc.crossing(f, steep, i_top, 0, forward=False)
+    sf = sc.crossing(f, steep, i_top, sc.s.size - 1, forward=True)
+    if sg is None or sf is None:
+        side = "gauge" if sg is None else "field"
+        raise ProfileError(
+            f"{profile.label}: the {side} side of the head never reaches the flank inclination 1:{n:g}; "
+            "is the rail inclined (rotate it upright), worn, or is flank_inclination wrong?"
+        )
+    return sc.point(sf)[0] - sc.point(sg)[0]
+
+
+@dataclass(frozen=True)
+class RailMeasures:
+    """Head measures of a rail profile.
+
+    Attributes
+    ----------
+    head_width : float
+        Width between the points where the sides reach the flank inclination [mm]
+        (:func:`head_width`).
+    head_width_14mm : float
+        Width 14 mm below the highest point [mm] (:func:`head_width_at_depth`).
+    gauge_point_y, gauge_point_z : float
+        Gauge point at ``depth`` [mm] (:func:`gauge_point`).
+    top_y, top_z : float
+        Highest point [mm] (:func:`highest_point`).
+    depth : float
+        Gauge measuring depth used [mm].
+    flank_inclination : float
+        ``n`` of 1:n used for ``head_width`` [-].
+    """
+
+    head_width: float
+    head_width_14mm: float
+    gauge_point_y: float
+    gauge_point_z: float
+    top_y: float
+    top_z: float
+    depth: float
+    flank_inclination: float
+
+    def as_dict(self) -> dict[str, float]:
+        """Values keyed with unit suffixes (``head_width_mm`` ...)."""
+        out = {f"{k}_mm": v for k, v in asdict(self).items() if k != "flank_inclination"}
+        out["flank_inclination_1_to_n"] = self.flank_inclination
+        return out
+
+
+def rail_measures(
+    profile: Profile, *, depth: float = GAUGE_DEPTH, flank_inclination: float = FLANK_INCLINATION
+) -> RailMeasures:
+    """Head width, width 14 mm below the top, gauge point and highest point of a rail.
+
+    Parameters
+    ----------
+    profile : Profile
+        Upright rail in the canonical frame.
+    depth : float
+        Gauge measuring depth [mm] (14 mm).
+    flank_inclination : float
+        ``n`` of the flank inclination 1:n for :func:`head_width` [-].
+    """
+    yt, zt = highest_point(profile)
+    yg, zg = gauge_point(profile, depth)
+    return RailMeasures(
+        head_width=head_width(profile, flank_inclination=flank_inclination),
+        head_width_14mm=head_width_at_depth(profile, 14.0),
+        gauge_point_y=yg,
+        gauge_point_z=zg,
+        top_y=yt,
+        top_z=zt,
+        depth=float(depth),
+        flank_inclination=float(flank_inclination),
+    )
+
+
+# ============================================================================ comparison
+FitMode = Literal["none", "translation", "rigid"]
+#: Best-fit modes of :func:`compare_profiles`.
+FIT_MODES: tuple[str, ...] = ("none", "translation", "rigid")
+_FIT_MAXITER = 60
+
+
+@dataclass(frozen=True, eq=False)
+class ProfileComparison:
+    """Differences between a profile ``a`` and a profile ``b`` (:func:`compare_profiles`).
+
+    Attributes
+    ----------
+    overlap : (float, float)
+        Common lateral range of the running bands of ``a`` and ``b`` [mm].
+    y, z : numpy.ndarray
+        The points of ``a`` inside the overlap [mm].
+    distance : numpy.ndarray
+        Signed normal distance of each point to the smooth curve of ``b`` [mm]:
+        positive where ``a`` lies outside the material of ``b`` (above a rail, below a
+        wheel in the canonical frame, where ``z`` is down).
+    max_distance, rms_distance : float
+        Largest and root-mean-square ``|distance|`` [mm].
+    area : float
+        Area between the two curves over the overlap [mm²].
+    area_a_only, area_b_only : float
+        Parts of ``area`` where only ``a`` (only ``b``) has material [mm²]; for a worn
+        ``a`` and a new ``b``, ``area_b_only`` is the worn area.
+    fit : {"none", "translation", "rigid"}
+        The best fit that was computed.
+    fitted_translation : (float, float)
+        ``(dy, dz)`` [mm] of the motion of ``b`` that best matches ``a`` (least squares
+        of the normal distances); NaN with ``fit="none"``.  For ``a = b.translated(dy,
+        dz)`` it is ``(dy, dz)``.
+    fitted_rotation : float
+        Rotation of ``b`` about the origin [rad], applied before the translation, in the
+        convention of :meth:`Profile.rotated` (positive leans a right rail's head
+        towards the track centre); 0 with ``fit="translation"``, NaN with ``"none"``.
+    fitted_max_distance, fitted_rms_distance : float
+        ``max`` and rms of ``|distance|`` after the fit [mm] (NaN with ``"none"``).
+    """
+
+    overlap: tuple[float, float]
+    y: np.ndarray
+    z: np.ndarray
+    distance: np.ndarray
+    max_distance: float
+    rms_distance: float
+    area: float
+    area_a_only: float
+    area_b_only: float
+    fit: str = "none"
+    fitted_translation: tuple[float, float] = (math.nan, math.nan)
+    fitted_rotation: float = math.nan
+    fitted_max_distance: float = math.nan
+    fitted_rms_distance: float = math.nan
+
+    def to_dataframe(self):
+        """Per-point table: ``y_mm``, ``z_mm``, ``normal_distance_mm`` (pandas imported here)."""
+        import pandas as pd
+
+        return pd.DataFrame({"y_mm": self.y, "z_mm": self.z, "normal_distance_mm": self.distance})
+
+
+class _Projector:
+    """Signed normal distance of points to the smooth curve of a profile."""
+
+    def __init__(self, b: Profile):
+        self.b = b
+        self.sc = _Scan(b)
+        self.tree = cKDTree(np.column_stack((self.sc.y, self.sc.z)))
+        self.air = 1.0 if b.kind == "wheel" else -1.0  # air side: +z for a wheel, -z for a rail
+
+    def __call__(self, py: np.ndarray, pz: np.ndarray):
+        """Foot parameter ``s``, foot point, unit air-side normal and signed distance."""
+        b, sc = self.b, self.sc
+        _, k = self.tree.query(np.column_stack((py, pz)))
+        s = sc.s[k].copy()
+        for _ in range(8):  # Newton on g(s) = (C(s) - P) . C'(s) = 0
+            cy, cz = b.curve(s)
+            d1y, d1z = b.curve(s, 1)
+            d2y, d2z = b.curve(s, 2)
+            ey, ez = cy - py, cz - pz
+            g = ey * d1y + ez * d1z
+            h = d1y**2 + d1z**2 + ey * d2y + ez * d2z
+            step = np.where(h > 0, g / np.where(h > 0, h, 1.0), 0.0)
+            step = np.clip(step, -2 * _SCAN_DS, 2 * _SCAN_DS)
+            s = np.clip(s - step, 0.0, sc.length)
+            if np.max(np.abs(step), initial=0.0) < 1e-13:
+                break
+        cy, cz = b.curve(s)
+        ty, tz = b.curve(s, 1)
+        tn = np.hypot(ty, tz)
+        # unit normal towards the air side: (-t_z, t_y) for a wheel, (t_z, -t_y) for a rail
+        ny, nz = -self.air * tz / tn, self.air * ty / tn
+        return s, cy, cz, ny, nz, (py - cy) * ny + (pz - cz) * nz
+
+
+def _rot(angle: float, y, z):
+    """The rotation of :meth:`Profile.rotated` about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    return y * c + z * s, -y * s + z * c
+
+
+def _fit(proj: _Projector, py: np.ndarray, pz: np.ndarray, mode: str, label: str):
+    """Gauss-Newton fit of the motion ``X -> R(theta) X + t`` of ``b`` to the points of ``a``.
+
+    The distance of ``P`` to the moved ``b`` equals the distance of ``R(theta)^-1 (P - t)``
+    to ``b``.  A further small motion ``dX = dt + dtheta (X_z, -X_y)`` of the moved curve
+    changes it by ``-n_m . dX`` (``n_m`` the moved normal), which gives the Jacobian.
+    Points whose foot is an end of ``b`` are left out.
+    """
+    t = np.zeros(2)
+    theta = 0.0
+    for _ in range(_FIT_MAXITER):
+        qy, qz = _rot(-theta, py - t[0], pz - t[1])
+        s, cy, cz, ny, nz, d = proj(qy, qz)
+        inner = (s > 0.0) & (s < proj.sc.length)
+        if inner.sum() < 3:
+            raise ProfileError(f"{label}: the best fit moved the profiles apart (no overlapping points left)")
+        nmy, nmz = _rot(theta, ny, nz)
+        cmy, cmz = _rot(theta, cy, cz)
+        cmy, cmz = cmy + t[0], cmz + t[1]
+        cols = [nmy, nmz] + ([nmy * cmz - nmz * cmy] if mode == "rigid" else [])
+        J = np.column_stack(cols)[inner]
+        delta, _, rank, _ = np.linalg.lstsq(J, d[inner], rcond=None)
+        if rank < J.shape[1]:
+            raise ProfileError(f"{label}: the profiles have too little shape in the overlap for a {mode} fit")
+        dth = float(delta[2]) if mode == "rigid" else 0.0
+        ty, tz = _rot(dth, t[0], t[1])
+        t = np.array([ty + delta[0], tz + delta[1]])
+        theta += dth
+        if np.max(np.abs(delta)) < 1e-11:
+            break
+    else:
+        raise ProfileError(f"{label}: the {mode} fit did not converge in {_FIT_MAXITER} iterations")
+    qy, qz = _rot(-theta, py - t[0], pz - t[1])
+    d = proj(qy, qz)[5]
+    return (float(t[0]), float(t[1])), theta, d
+
+
+def compare_profiles(a: Profile, b: Profile, *, fit: FitMode = "translation") -> ProfileComparison:
+    """Normal distances and area between two profiles of the same kind.
+
+    Parameters
+    ----------
+    a, b : Profile
+        Two wheels or two rails in the canonical frame.  Distances are measured from
+        the points of ``a`` to the smooth curve of ``b``.
+    fit : {"none", "translation", "rigid"}
+        Also find the motion of ``b`` (translation, or rotation about the origin and
+        translation) that minimises the squared normal distances of the points of
+        ``a`` (Gauss-Newton), and the distances after it.  The other results are for
+        the profiles as given.
+
+    Returns
+    -------
+    ProfileComparison
+        Over the overlap of the two running bands (where both are graphs ``z(y)``).
+        Each foot point is found on a dense scan of ``b`` and refined by Newton's
+        method on the projection condition, exact to 1e-9 mm on the spline.  The area
+        is that of the polygons enclosed by the two curves (sampled at 0.02 mm arc
+        length) and the vertical closing lines at the ends of the overlap (shapely
+        noding and polygonisation, so crossing curves give several lobes).
+
+    Raises
+    ------
+    ProfileKindError
+        A wheel compared with a rail.
+    ProfileError
+        The lateral ranges do not overlap; unknown ``fit``; a fit that cannot be
+        determined (too little shape) or does not converge.
+    """
+    import shapely
+
+    if fit not in FIT_MODES:
+        raise ProfileError(f"fit must be one of {FIT_MODES}, got {fit!r}")
+    if a.kind != b.kind:
+        raise ProfileKindError(f"cannot compare the {a.kind} {a.label} with the {b.kind} {b.label}")
+    (a0, a1), (b0, b1) = a.band, b.band
+    y0, y1 = max(a0, b0), min(a1, b1)
+    if not y1 - y0 > 1e-6:
+        raise ProfileError(
+            f"{a.label} (y {a0:.3f}..{a1:.3f} mm) and {b.label} (y {b0:.3f}..{b1:.3f} mm) have no common lateral range"
+        )
+    proj = _Projector(b)
+    m = (a.y >= y0) & (a.y <= y1)
+    py, pz = a.y[m], a.z[m]
+    dist = proj(py, pz)[5]
+
+    def piece(p: Profile, sc: _Scan) -> np.ndarray:
+        s0, s1 = (float(v) for v in p.s_at(np.array([y0, y1])))
+        inner = sc.s[(sc.s > s0) & (sc.s < s1)]
+        ss = np.concatenate(([s0], inner, [s1]))
+        yy, zz = p.curve(ss)
+        return np.column_stack((yy, zz))
+
+    ca, cb = piece(a, _Scan(a)), piece(b, proj.sc)
+    lines = shapely.MultiLineString([ca, cb, np.array([ca[0], cb[0]]), np.array([ca[-1], cb[-1]])])
+    faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(shapely.node(lines))))
+    area_a = area_b = 0.0
+    for poly in faces:
+        ar = float(poly.area)
+        if ar <= 0.0:
+            continue
+        rp = shapely.get_coordinates(poly.point_on_surface())[0]
+        # the material of a lies at z < z_a(y) for a wheel, at z > z_a(y) for a rail
+        za = float(a.z_at(rp[0]))
+        if (rp[1] < za) if a.kind == "wheel" else (rp[1] > za):
+            area_a += ar
+        else:
+            area_b += ar
+    absd = np.abs(dist)
+    extra = {}
+    if fit != "none" and py.size:
+        tr, rot, dfit = _fit(proj, py, pz, fit, f"{a.label} vs {b.label}")
+        extra = dict(
+            fitted_translation=tr,
+            fitted_rotation=rot,
+            fitted_max_distance=float(np.abs(dfit).max()),
+            fitted_rms_distance=float(np.sqrt(np.mean(dfit**2))),
+        )
+    return ProfileComparison(
+        overlap=(float(y0), float(y1)),
+        y=py.copy(),
+        z=pz.copy(),
+        distance=dist,
+        max_distance=float(absd.max()) if absd.size else 0.0,
+        rms_distance=float(np.sqrt(np.mean(dist**2))) if absd.size else 0.0,
+        area=area_a + area_b,
+        area_a_only=area_a,
+        area_b_only=area_b,
+        fit=fit,
+        **extra,
+    )
