@@ -323,25 +323,48 @@ def test_along_table_bad_options(kwargs, match):
         hertz_along_table(_fake_table(), **args)
 
 
-def test_along_sweep_s1002_60e1_1_40():
-    """S1002 on 60E1 at 1:40 (Setup.default()), 110.4 kN wheel load: plausible tread pressures, flange flagged."""
+@pytest.fixture(scope="module")
+def s1002_60e1_table():
     pytest.importorskip("wrprofile.contact")
     pytest.importorskip("wrprofile.standards")
     from wrprofile.assembly import Setup
     from wrprofile.contact import contact_table
 
-    table = contact_table(Setup.default(), np.arange(-10.0, 10.001, 0.25))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", OutsideValidityWarning)
+    return contact_table(Setup.default(), np.arange(-10.0, 10.001, 0.5))
+
+
+def test_along_sweep_s1002_60e1_1_40(s1002_60e1_table):
+    """S1002 on 60E1 at 1:40 (Setup.default()), 110.4 kN wheel load (issue 5 acceptance).
+
+    Tread (contact angle below 10°): the Hertz numbers are finite and "roughly 800-2500 MPa"
+    everywhere (the near-conformal centred position gives 798 MPa, hence the 700 bound for
+    the kept values), and strictly 800-2500 MPa on the rows that pass every criterion.
+    Flange contact (contact angle above 45°) is flagged and NaN.  The near-conformal rows
+    around the centred position, whose patch is wider than the stretch of constant
+    curvature (b up to 11.6 mm on the 60E1 R300/R80 crown), are flagged as curvature
+    variation.
+    """
+    table = s1002_60e1_table
+    with pytest.warns(OutsideValidityWarning):
         res = hertz_along_table(table, 110400.0)
+    with pytest.warns(OutsideValidityWarning):
+        kept = hertz_along_table(table, 110400.0, invalid="keep")
     for side in ("left", "right"):
-        r = res.point(side)
-        tread = r.flag == 0
-        assert tread.sum() > 0.5 * tread.size
-        p = r.max_pressure[tread]
-        assert np.all(np.isfinite(p)) and p.min() > 800 and p.max() < 2500
-        angle = res.contact_angle_right if side == "right" else res.contact_angle_left
+        angle = getattr(table, f"contact_angle_{side}")
+        tread = angle < math.radians(10)
         flange = angle > math.radians(45)
-        assert flange.any(), "the sweep to ±10 mm reaches flange contact"
+        assert tread.sum() >= 20 and flange.any(), "the ±10 mm sweep covers tread and flange contact"
+        p_all = kept.point(side).max_pressure[tread]
+        assert np.all(np.isfinite(p_all)) and p_all.min() > 700 and p_all.max() < 2500
+        r = res.point(side)
+        valid = tread & (r.flag == 0)
+        assert valid.sum() >= 8
+        assert np.all((r.max_pressure[valid] > 800) & (r.max_pressure[valid] < 2500))
+        assert np.all(np.isnan(r.max_pressure[tread & (r.flag != 0)]))
+        assert np.all(r.flag[tread & (r.flag != 0)] == HertzFlag.CURVATURE_VARIATION)
         assert np.all(r.flag[flange] & HertzFlag.FLANGE)
         assert np.all(np.isnan(r.max_pressure[flange]))
+        # the centred position is near-conformal: flagged
+        assert r.flag[np.argmin(np.abs(table.y))] & HertzFlag.CURVATURE_VARIATION
+    # mirror symmetry of the symmetric pair
+    assert np.allclose(res.left.max_pressure, res.right.max_pressure[::-1], equal_nan=True, rtol=1e-6)

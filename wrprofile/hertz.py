@@ -127,10 +127,11 @@ STEEL_POISSON_RATIO = 0.3
 #: Contact angle above which a contact point counts as flange contact (the default of
 #: ``methods.md`` §4 for the start of flange contact) [rad].
 DEFAULT_FLANGE_THRESHOLD = math.radians(45.0)
-#: Largest relative change of the lateral curvature sum ``B`` across the patch
-#: (``|B(s) − B(0)| / B(0)`` for ``|s| ≤ b``) for which the surfaces count as "of roughly
-#: constant curvature" over the patch [-].
-DEFAULT_CURVATURE_TOLERANCE = 0.25
+#: Largest relative deviation of the undeformed lateral gap at the patch edges ``s = ±b``
+#: from Hertz's quadratic gap ``B(0) s²`` for which the curvature counts as "roughly
+#: constant" over the patch [-].  The semi-axes scale like ``(A + B)^(-1/3)``, so a gap
+#: error of 30 % corresponds to an error of about 10 % in the patch size.
+DEFAULT_CURVATURE_TOLERANCE = 0.3
 
 
 class HertzFlag(enum.IntFlag):
@@ -145,8 +146,8 @@ class HertzFlag(enum.IntFlag):
     ``FLANGE``
         Contact angle above the flange threshold (default 45°, ``methods.md`` §4/§5).
     ``CURVATURE_VARIATION``
-        The lateral curvature sum changes by more than the tolerance within the patch
-        half-width ``b`` of the contact point: the surfaces are not quadratic over the patch.
+        The curvature changes strongly across the patch: the undeformed gap at the patch
+        edges ``±b`` deviates from Hertz's quadratic gap by more than the tolerance.
     """
 
     OK = 0
@@ -757,7 +758,7 @@ class HertzTableResult:
     flange_threshold : float
         Contact angle above which a point is flagged as flange contact [rad].
     curvature_tolerance : float
-        Relative change of ``B`` across the patch above which a point is flagged [-].
+        Relative deviation of the gap at the patch edges above which a point is flagged [-].
     """
 
     y: np.ndarray
@@ -839,16 +840,27 @@ def _lateral_curvature_samples(profile, y_contact, half_width, samples: int = 9)
     return out
 
 
-def _curvature_sum_change(setup, side: str, wheel_y, rail_y, half_width) -> np.ndarray:
-    """Largest relative change ``max |B(s) − B(0)| / B(0)`` of the lateral curvature sum over ``|s| ≤ b``."""
+def _gap_deviation(setup, side: str, wheel_y, rail_y, half_width, samples: int = 21) -> np.ndarray:
+    """Largest relative deviation of the undeformed gap at the patch edges from Hertz's quadratic gap.
+
+    With the lateral curvature sum ``B(s) = ½ (κ_wheel(s) + κ_rail(s))`` along the patch
+    (convex positive, sampled on the setup's profiles), the undeformed lateral gap is
+    ``h(s) = 2 ∫_0^s (s − u) B(u) du``; Hertz assumes ``h(s) = B(0) s²``.  Returned is
+    ``max_{s = ±b} |h(s) / (B(0) s²) − 1|`` (trapezoid rule on ``samples`` points).
+    """
     wheel = getattr(setup, f"wheel_{side}")
     rail = getattr(setup, f"rail_{side}")
-    kw = _lateral_curvature_samples(wheel, wheel_y, half_width)
-    kr = _lateral_curvature_samples(rail, rail_y, half_width)
+    kw = _lateral_curvature_samples(wheel, wheel_y, half_width, samples)
+    kr = _lateral_curvature_samples(rail, rail_y, half_width, samples)
     Bs = 0.5 * (kw + kr)
-    B0 = Bs[..., Bs.shape[-1] // 2]
+    mid = samples // 2
+    B0 = Bs[..., mid]
+    u = np.linspace(0.0, 1.0, mid + 1)
+    weight = 2.0 * (1.0 - u)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.max(np.abs(Bs - B0[..., None]), axis=-1) / np.abs(B0)
+        plus = np.trapezoid(weight * Bs[..., mid:], u, axis=-1) / B0
+        minus = np.trapezoid(weight * Bs[..., mid::-1], u, axis=-1) / B0
+    return np.maximum(np.abs(plus - 1.0), np.abs(minus - 1.0))
 
 
 def hertz_along_table(
@@ -881,12 +893,13 @@ def hertz_along_table(
       rail_lateral_radius`` (all convex positive);
     * the flags of :class:`HertzFlag`: ``NOT_CONVEX`` where ``A ≤ 0`` or ``B ≤ 0``;
       ``FLANGE`` where the contact angle (to the axle line, as in
-      ``ContactTable.flange_contact_y``) exceeds ``flange_threshold``; ``CURVATURE_VARIATION`` where the lateral
-      curvature sum ``B`` of the two profiles (evaluated on the setup's profiles at
-      arc-length offsets up to ``±b`` from the contact point) changes by more than
-      ``curvature_tolerance`` relative to its value at the point, i.e. where the patch is
-      wider than the stretch of roughly constant curvature; ``BAD_INPUT`` for non-finite
-      radii; ``NO_CONTACT`` where there is no secondary point.
+      ``ContactTable.flange_contact_y``) exceeds ``flange_threshold``;
+      ``CURVATURE_VARIATION`` where the patch is wider than the stretch of roughly
+      constant curvature: with the lateral curvature sum ``B(s)`` of the two profiles
+      sampled on the setup's profiles at arc-length offsets ``|s| ≤ b`` from the contact
+      point, the undeformed gap ``h(s) = 2 ∫_0^s (s − u) B(u) du`` at ``s = ±b`` deviates
+      from Hertz's ``B(0) s²`` by more than ``curvature_tolerance`` (relative);
+      ``BAD_INPUT`` for non-finite radii; ``NO_CONTACT`` where there is no secondary point.
 
     Flagged rows are NaN (``invalid="nan"``) or keep their Hertz numbers where they can be
     computed (``invalid="keep"``); in both cases one :class:`OutsideValidityWarning` lists
@@ -911,7 +924,8 @@ def hertz_along_table(
     flange_threshold : float
         Contact angle above which a point is flange contact [rad] (default 45°).
     curvature_tolerance : float
-        Admissible relative change of ``B`` across the patch [-] (default 0.25).
+        Admissible relative deviation of the gap at the patch edges [-] (default 0.3,
+        :data:`DEFAULT_CURVATURE_TOLERANCE`).
     load_sharing : {"full", "equal"}
         See :data:`LOAD_SHARING`.
     invalid : {"nan", "keep"}
@@ -935,7 +949,7 @@ def hertz_along_table(
     if not (math.isfinite(flange_threshold) and 0 < flange_threshold <= 0.5 * math.pi):
         raise HertzError(f"flange threshold {flange_threshold} rad: it must lie in (0, π/2] (default 45° = 0.785 rad)")
     if not (math.isfinite(curvature_tolerance) and curvature_tolerance > 0):
-        raise HertzError(f"curvature tolerance {curvature_tolerance}: it must be a positive number (default 0.25)")
+        raise HertzError(f"curvature tolerance {curvature_tolerance}: it must be a positive number (default 0.3)")
     mu = _check_friction(friction)
     modulus = float(combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail))
     y = _table_array(table, "y")
@@ -986,7 +1000,7 @@ def hertz_along_table(
             check = present & np.isfinite(b) & np.isfinite(wy) & np.isfinite(ry)
             change = np.full(y.shape, np.nan)
             if check.any():
-                change[check] = _curvature_sum_change(setup, side, wy[check], ry[check], b[check])
+                change[check] = _gap_deviation(setup, side, wy[check], ry[check], b[check])
             flag[check & ~(change <= curvature_tolerance)] |= int(HertzFlag.CURVATURE_VARIATION)
         drop = flag != 0 if invalid == "nan" else ~np.isfinite(a)
         a, b, m, n, theta = (np.where(drop, np.nan, v) for v in (a, b, m, n, theta))

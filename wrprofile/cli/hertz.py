@@ -1,0 +1,215 @@
+"""``wrprofile hertz``: Hertz contact patch and pressures (``methods.md`` §5).
+
+Two modes:
+
+* **one contact** from its radii: ``--rx1 --ry1 [--rx2] [--ry2] --normal-force`` (radii in
+  mm, convex positive, ``inf`` for straight; force in N; moduli in MPa);
+* **along a wheel/rail pair**: the pair options (default S1002 on 60E1 at 1:40),
+  ``--wheel-load N`` and ``--y=START:STOP:STEP``; writes one CSV row per shift (``-o``,
+  atomically; stdout otherwise) with both wheels, the secondary points and a flag column
+  per contact point.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import sys
+
+import numpy as np
+
+from wrprofile.errors import HertzError
+
+_HAND = ("rx1", "ry1", "normal_force")
+
+
+def _finite_or_none(v):
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _radius(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise HertzError(f"radius {text!r} is not a number; give mm (convex positive, concave negative) or inf") from None
+
+
+def register(sub) -> None:
+    from wrprofile.cli._pair import add_pair_arguments
+    from wrprofile.hertz import HERTZ_METHODS, LOAD_SHARING, STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS
+
+    p = sub.add_parser(
+        "hertz",
+        help="Hertz contact ellipse and pressures: one contact from its radii, or along a wheel/rail pair",
+        description="Hertz normal contact (methods.md 5). One contact: --rx1 --ry1 [--rx2] [--ry2] --normal-force "
+                    "(radii in mm, convex positive, concave negative, inf for straight; force in N). Along a "
+                    "wheel/rail pair: the pair options with --wheel-load and --y=START:STOP:STEP write a CSV per shift.",
+    )
+    g = p.add_argument_group("one contact")
+    g.add_argument("--rx1", type=_radius, metavar="MM", help="wheel radius in the rolling direction [mm]")
+    g.add_argument("--ry1", type=_radius, metavar="MM", help="wheel lateral radius [mm], convex positive")
+    g.add_argument("--rx2", type=_radius, default=math.inf, metavar="MM",
+                   help="rail radius in the rolling direction [mm] (default inf: tangent track)")
+    g.add_argument("--ry2", type=_radius, default=math.inf, metavar="MM", help="rail lateral radius [mm] (default inf)")
+    g.add_argument("--normal-force", type=float, metavar="N", help="normal force [N]")
+    m = p.add_argument_group("materials and method")
+    m.add_argument("--young-wheel", type=float, default=STEEL_YOUNG_MODULUS, metavar="MPA",
+                   help=f"Young's modulus of the wheel [MPa] (default {STEEL_YOUNG_MODULUS:g})")
+    m.add_argument("--young-rail", type=float, default=STEEL_YOUNG_MODULUS, metavar="MPA",
+                   help=f"Young's modulus of the rail [MPa] (default {STEEL_YOUNG_MODULUS:g})")
+    m.add_argument("--poisson", type=float, metavar="NU", help="Poisson's ratio of wheel and rail")
+    m.add_argument("--poisson-wheel", type=float, metavar="NU",
+                   help=f"Poisson's ratio of the wheel (default {STEEL_POISSON_RATIO:g})")
+    m.add_argument("--poisson-rail", type=float, metavar="NU",
+                   help=f"Poisson's ratio of the rail (default {STEEL_POISSON_RATIO:g})")
+    m.add_argument("--method", choices=HERTZ_METHODS, default="table",
+                   help="m, n from the table of methods.md 5 (log interpolation, default), the same table "
+                        "interpolated linearly in theta (table-linear), or the exact elliptic-integral solution")
+    m.add_argument("--friction", type=float, metavar="MU", help="friction coefficient: reports the available μN [N]")
+    add_pair_arguments(p)
+    s = p.add_argument_group("along a wheel/rail pair")
+    s.add_argument("--wheel-load", type=float, metavar="N", help="vertical wheel load Q of each wheel [N]; N = Q/cos γ")
+    s.add_argument("--wheel-load-right", type=float, metavar="N", help="vertical load of the right wheel if different [N]")
+    s.add_argument("--flange-threshold-deg", type=float, default=45.0, metavar="DEG",
+                   help="contact angle above which a point is flagged as flange contact [deg] (default 45)")
+    s.add_argument("--curvature-tolerance", type=float, default=0.3,
+                   help="admissible relative deviation of the undeformed gap at the patch edges from Hertz's "
+                        "quadratic gap (default 0.3, about 10 %% in the patch size)")
+    s.add_argument("--load-sharing", choices=LOAD_SHARING, default="full",
+                   help="two-point contact: each point carries the full wheel load (default) or half of it")
+    s.add_argument("--keep-invalid", action="store_true",
+                   help="keep the Hertz numbers on flagged rows where they can be computed (default: NaN)")
+    p.add_argument("-o", "--output", metavar="OUT.csv", help="CSV per shift (pair mode; atomic write; default stdout)")
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.set_defaults(func=run)
+
+
+def _poisson(args) -> tuple[float, float]:
+    from wrprofile.hertz import STEEL_POISSON_RATIO
+
+    base = args.poisson if args.poisson is not None else STEEL_POISSON_RATIO
+    pw = args.poisson_wheel if args.poisson_wheel is not None else base
+    pr = args.poisson_rail if args.poisson_rail is not None else base
+    return pw, pr
+
+
+def _emit(data: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+        return
+    for k, v in data.items():
+        if isinstance(v, float):
+            v = f"{v:.6g}"
+        print(f"{k}: {v}")
+
+
+def run(args) -> int:
+    hand = [getattr(args, k) is not None for k in _HAND]
+    if args.wheel_load is not None:
+        if any(hand):
+            raise HertzError("give either the single-contact options (--rx1, --ry1, --normal-force) or --wheel-load "
+                             "with the pair options, not both")
+        return _run_pair(args)
+    if not all(hand):
+        missing = ", ".join(f"--{k.replace('_', '-')}" for k, h in zip(_HAND, hand) if not h)
+        raise HertzError(f"missing {missing}: a single contact needs --rx1, --ry1 and --normal-force "
+                         "(or use --wheel-load with the pair options for the sweep)")
+    return _run_hand(args)
+
+
+def _run_hand(args) -> int:
+    from wrprofile.hertz import hertz_contact
+
+    pw, pr = _poisson(args)
+    r = hertz_contact(
+        args.normal_force, args.rx1, args.ry1, args.rx2, args.ry2,
+        young_wheel=args.young_wheel, poisson_wheel=pw, young_rail=args.young_rail, poisson_rail=pr,
+        method=args.method, friction=args.friction,
+    )
+    data = {
+        "a_mm": float(r.a), "b_mm": float(r.b), "area_mm2": float(r.area),
+        "p_mean_mpa": float(r.mean_pressure), "p_max_mpa": float(r.max_pressure),
+        "theta_deg": math.degrees(float(r.hertz_angle)), "m": float(r.m), "n": float(r.n),
+        "normal_force_n": float(r.normal_force),
+        "curvature_sum_a_per_mm": float(r.curvature_sum_a), "curvature_sum_b_per_mm": float(r.curvature_sum_b),
+        "combined_modulus_mpa": float(r.modulus), "method": r.method,
+    }
+    if args.friction is not None:
+        data["friction"] = float(args.friction)
+        data["tangential_force_available_n"] = float(r.tangential_force)
+    _emit(data, args.json)
+    return 0
+
+
+def _csv_text(columns: dict) -> str:
+    import csv
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    names = list(columns)
+    w.writerow(names)
+    arrays = [np.asarray(columns[k]) for k in names]
+
+    def fmt(v, kind):
+        if kind == "O" or kind == "U":
+            return str(v)
+        if kind in "iub":
+            return str(int(v))
+        f = float(v)
+        if math.isnan(f):
+            return "nan"
+        if math.isinf(f):
+            return "inf" if f > 0 else "-inf"
+        return f"{f:.9g}"
+
+    kinds = [a.dtype.kind for a in arrays]
+    for i in range(arrays[0].shape[0]):
+        w.writerow([fmt(a[i], k) for a, k in zip(arrays, kinds)])
+    return buf.getvalue()
+
+
+def _run_pair(args) -> int:
+    from wrprofile._atomic import atomic_write_text
+    from wrprofile.cli._pair import table_from_args
+    from wrprofile.hertz import flag_reason, hertz_along_table
+
+    pw, pr = _poisson(args)
+    table = table_from_args(args)
+    # flagged rows give one OutsideValidityWarning, printed by the CLI as one line
+    res = hertz_along_table(
+        table, args.wheel_load, wheel_load_right=args.wheel_load_right,
+        young_wheel=args.young_wheel, poisson_wheel=pw, young_rail=args.young_rail, poisson_rail=pr,
+        method=args.method, friction=args.friction, flange_threshold=math.radians(args.flange_threshold_deg),
+        curvature_tolerance=args.curvature_tolerance, load_sharing=args.load_sharing,
+        invalid="keep" if args.keep_invalid else "nan",
+    )
+    text = _csv_text(res.columns())
+    summary = {"n_shifts": int(res.y.size), "method": res.method, "load_sharing": res.load_sharing,
+               "flange_threshold_deg": args.flange_threshold_deg, "curvature_tolerance": args.curvature_tolerance}
+    for name in ("left", "right", "secondary_left", "secondary_right"):
+        r = res.point(name)
+        reasons = flag_reason(r.flag)
+        counts = {str(k): int(v) for k, v in zip(*np.unique(reasons, return_counts=True))}
+        ok = r.flag == 0
+        summary[name] = {
+            "flags": counts,
+            "p_max_valid_mpa": [_finite_or_none(np.min(r.max_pressure[ok])), _finite_or_none(np.max(r.max_pressure[ok]))]
+            if ok.any() else None,
+        }
+    if args.output:
+        atomic_write_text(args.output, text)
+        summary["output"] = args.output
+        if args.json:
+            print(json.dumps(summary, indent=2, allow_nan=False))
+        else:
+            flagged = sum(int(np.count_nonzero(res.point(n).flag & ~1)) for n in ("left", "right"))
+            print(f"wrote {args.output}: {res.y.size} shifts, {flagged} primary contact point(s) outside Hertz's "
+                  "validity (see the flag_*/reason_* columns)")
+        return 0
+    if args.json:
+        print(json.dumps(summary, indent=2, allow_nan=False))
+        return 0
+    sys.stdout.write(text)
+    return 0
