@@ -731,7 +731,7 @@ def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
         da, db = drg[cells], drg[cells + 1]
         pha, phb = phi[cells], phi[cells + 1]
         frac = np.arange(1, JUMP_SUBDIVISION) / JUMP_SUBDIVISION
-        while np.max(b - a) > JUMP_RESOLUTION:
+        while a.size and np.max(b - a) > JUMP_RESOLUTION:
             pts = a[:, None] + (b - a)[:, None] * frac  # (cells, S-1)
             guess = pha[:, None] + (phb - pha)[:, None] * frac
             phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel())
@@ -748,6 +748,13 @@ def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
             ua, ub = U[r, j], U[r, j + 1]
             da, db = D[r, j], D[r, j + 1]
             pha, phb = P[r, j], P[r, j + 1]
+            # a continuous migration spreads over the sub-cells: drop cells whose largest
+            # sub-cell movement is already below JUMP_CONFIRM
+            keep = np.abs(ub - ua) > JUMP_CONFIRM
+            if not keep.all():
+                a, b, ua, ub, da, db, pha, phb = (v[keep] for v in (a, b, ua, ub, da, db, pha, phb))
+            if a.size == 0:
+                break
         real = np.abs(ub - ua) > JUMP_CONFIRM
         for i in np.flatnonzero(real):
             jumps.append(ContactJump(float(0.5 * (a[i] + b[i])), side_name, float(ua[i]), float(ub[i]),
