@@ -5,7 +5,7 @@ Each file is the exact definition of :mod:`wrprofile.standards` sampled by
 :func:`wrprofile.standards.standard_profile_exact` (joint and tangency points exactly,
 arc-length spacing <= 0.05 mm), in the canonical CSV layout of ``docs/standards.md``:
 ``# key: value`` header lines, the column line ``y_mm,z_mm``, then one row per point
-with 10 decimals.
+with 12 decimals.
 
 Usage::
 

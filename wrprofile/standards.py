@@ -269,9 +269,11 @@ AnyElement = Union[CircularArc, StraightLine, Polynomial]
 class PiecewiseCurve:
     """An exact profile definition: consecutive elements, a graph ``z(y)`` [mm].
 
-    At a joint the element on the field side (larger ``y``) is used, in evaluation and
-    in sampling.  The elements of S1002 meet with value jumps of up to 1.2e-4 mm
-    (rounding of the published coefficients, ``profiles.md`` §2.3).
+    At a joint the element that ends there (on the gauge / flange-back side, smaller
+    ``y``) is used, in evaluation and in sampling; this reproduces the joint values of
+    ``profiles.md`` §2.2 (e.g. ``F(-35) = 6.8675`` from section D).  The elements of
+    S1002 meet with value jumps of up to 1.2e-4 mm (rounding of the published
+    coefficients, ``profiles.md`` §2.3).
     """
 
     name: str
@@ -313,8 +315,8 @@ class PiecewiseCurve:
             raise ProfileError(
                 f"{self.name}: y = {v!r} mm is outside the definition range [{lo:g}, {hi:g}] mm"
             )
-        starts = np.array([e.y0 for e in self.elements])
-        return np.clip(np.searchsorted(starts, y, side="right") - 1, 0, len(self.elements) - 1)
+        ends = np.array([e.y1 for e in self.elements])
+        return np.clip(np.searchsorted(ends, y, side="left"), 0, len(self.elements) - 1)
 
     def _evaluate(self, y, what: str) -> np.ndarray:
         y = np.asarray(y, dtype=float)
@@ -378,7 +380,7 @@ class PiecewiseCurve:
             steps.
         bridge : float
             Half-width of the point-free interval around a discontinuous joint [mm]; 0
-            keeps the joint point (taken from the field-side element).
+            keeps the joint point (from the element that ends there).
         """
         if not (isinstance(bridge, (int, float)) and bridge >= 0 and math.isfinite(bridge)):
             raise ProfileError(f"{self.name}: sampling bridge must be a non-negative number of mm, got {bridge!r}")
@@ -395,8 +397,8 @@ class PiecewiseCurve:
             y, z = e.at_arc_length(t)
             y[0], y[-1] = e.y0, e.y1  # the joints exactly
             z[0], z[-1] = e.z(e.y0), e.z(e.y1)
-            if i < last:  # the joint belongs to the next (field-side) element
-                y, z = y[:-1], z[:-1]
+            if i > 0:  # the joint belongs to the element that ends there
+                y, z = y[1:], z[1:]
             ys.append(y)
             zs.append(z)
         y, z = np.concatenate(ys), np.concatenate(zs)
@@ -405,7 +407,7 @@ class PiecewiseCurve:
             for yj in self.joints[~smooth]:
                 keep &= np.abs(y - yj) >= bridge
             y, z = y[keep], z[keep]
-        return y, z
+        return y + 0.0, z + 0.0  # + 0.0 turns -0.0 (mirrored joints) into 0.0
 
     def bridges(self, bridge: float = DEFAULT_BRIDGE) -> tuple[tuple[float, float], ...]:
         """The point-free intervals ``(y_joint - bridge, y_joint + bridge)`` of :meth:`sample` [mm]."""
@@ -515,8 +517,8 @@ def s1002_z(y, *, chamfer: bool = False) -> np.ndarray:
     -------
     numpy.ndarray
         ``z`` [mm], positive downwards (towards a larger radius): ``r = r0 + z``.
-        ``F(0) = 0``, ``F(-55) = 28`` (flange tip).  At a joint, the section on the
-        field side is used.
+        ``F(0) = 0``, ``F(-55) = 28`` (flange tip).  At a joint, the section that
+        ends there (flange-back side) is used.
 
     Raises
     ------
@@ -910,8 +912,8 @@ def csv_header(items: list[tuple[str, str]]) -> str:
 
 
 def format_csv(profile: Profile, items: list[tuple[str, str]]) -> str:
-    """The canonical CSV text of ``profile`` (10 decimals, exact to 5e-11 mm)."""
-    rows = "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(profile.y, profile.z))
+    """The canonical CSV text of ``profile`` (12 decimals, exact to 5e-13 mm)."""
+    rows = "".join(f"{a:.12f},{b:.12f}\n" for a, b in zip(profile.y, profile.z))
     return csv_header(items) + rows
 
 
