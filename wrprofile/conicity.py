@@ -69,6 +69,7 @@ from typing import Literal
 
 import numpy as np
 
+from wrprofile.curving import klingel_frequency, klingel_wavelength
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, OutsideValidityWarning, UnconfirmedMethodWarning
 
@@ -86,8 +87,6 @@ __all__ = [
     "equivalent_conicity",
     "reference_amplitude",
     "nonlinearity_parameters",
-    "klingel_wavelength",
-    "klingel_frequency",
     "default_amplitudes",
     "conicity_function",
 ]
@@ -255,15 +254,19 @@ def _turning(p: _Pieces, a: np.ndarray):
         done = (f == 0.0) | (np.abs(cn - c[todo]) <= ctol) | (H[todo] - L[todo] <= ctol)
         c[todo] = cn
         todo = todo[~done]
-    # plateaus: F = 0 with F' = 0 may hold over an interval -> its middle
-    f, df = F(c, a)
-    flat = np.flatnonzero(supported & (df == 0.0))
+    # Plateaus: where Δr = 0 over an interval (E4 below 1.7 mm), F = 0 may hold over an
+    # interval of centres; take its middle (two bisections: smallest and largest root).
+    # Only tables with such a plateau pay for this.
+    if np.any((p.v0 == 0.0) & (p.v1 == 0.0) & (p.dx > 0)):
+        flat = np.flatnonzero(supported)
+    else:
+        flat = np.empty(0, dtype=int)
     if flat.size:
         af = np.concatenate((a[flat], a[flat]))
         Lf = np.concatenate((lo[flat], lo[flat]))
         Hf = np.concatenate((hi[flat], hi[flat]))
         n = flat.size
-        for _ in range(60):
+        for _ in range(_BISECTION_STEPS):
             cm = 0.5 * (Lf + Hf)
             fm, _ = F(cm, af)
             up = np.concatenate((fm[:n] < 0.0, fm[n:] <= 0.0))
@@ -482,6 +485,19 @@ def _reference_sine(p: _Pieces, c, a, ym, yp, n_theta: int):
     return np.where(invalid, np.nan, tg), invalid
 
 
+def _sine_coordinates(r: _Ragged, c, ym, yp):
+    """``v = y − y_c`` and ``w = √(ŷ² − v²)`` at the segment starts ``y = ya``.
+
+    ``ŷ² − v² = (y+ − y)(y − y−)`` keeps full precision next to the turning points,
+    where the textbook form cancels (an error of 1 ulp in ``v`` would give ~1e-8 in
+    ``w``).
+    """
+    o = r.owner
+    ya = r.ya
+    w = np.sqrt(np.maximum((yp[o] - ya) * (ya - ym[o]), 0.0))
+    return ya - c[o], w
+
+
 def _harmonic(p: _Pieces, c, a, ym, yp):
     """(1/(2πŷ)) ∫₀^{2π} Δr(y_c + ŷ sin φ) sin φ dφ (EN 15302:2021 Annex G), exact.
 
@@ -491,9 +507,11 @@ def _harmonic(p: _Pieces, c, a, ym, yp):
     """
     r = _Ragged(p, ym, yp)
     k, o = r.k, r.owner
-    u = np.clip((r.ya - c[o]) / a[o], -1.0, 1.0)
-    th = np.arcsin(u)
-    co = np.sqrt(1.0 - u * u)
+    aa = a[o]
+    v, w = _sine_coordinates(r, c, ym, yp)
+    th = np.arctan2(v, w)
+    u = v / aa
+    co = w / aa
     g_a = 0.5 * (th - u * co)  # ∫ sin² dφ from 0
     co_b = r.ends(co, np.zeros(a.size))
     g_b = r.ends(g_a, np.full(a.size, 0.25 * np.pi))
@@ -536,9 +554,9 @@ def _regression_weighted(p: _Pieces, c, a, ym, yp):
     r = _Ragged(p, ym, yp)
     k, o = r.k, r.owner
     aa = a[o]
-    v = np.clip(r.ya - c[o], -aa, aa)
-    P0 = np.arcsin(np.clip(v / aa, -1.0, 1.0))
-    P1 = -np.sqrt(np.maximum(aa * aa - v * v, 0.0))
+    v, w = _sine_coordinates(r, c, ym, yp)
+    P0 = np.arctan2(v, w)
+    P1 = -w
     P2 = 0.5 * aa * aa * P0 + 0.5 * v * P1
     d0 = r.ends(P0, np.full(a.size, 0.5 * np.pi)) - P0
     d1 = r.ends(P1, np.zeros(a.size)) - P1
@@ -806,59 +824,19 @@ def _nonlinearity(p: _Pieces, opt: _Options) -> dict[str, float]:
     return {"two-point": two, "regression": reg}
 
 
-def klingel_wavelength(conicity, r0, e0=750.0) -> np.ndarray:
-    """Klingel wavelength ``L = 2π √(e0 r0 / tan γe)`` [mm] (``methods.md`` §3.1, §3.6).
+def _wavelength(tan_gamma_e: np.ndarray, r0: float, e0: float) -> np.ndarray:
+    """Klingel wavelength per amplitude [mm] via :func:`wrprofile.curving.klingel_wavelength`.
 
-    Parameters
-    ----------
-    conicity : array_like
-        Equivalent conicity ``tan γe`` [-]; 0 gives an infinite wavelength.
-    r0 : float or array_like
-        Nominal rolling radius [mm].
-    e0 : float
-        Half the lateral distance between the nominal contact points [mm] (750).
-
-    Returns
-    -------
-    ndarray
-        Wavelength [mm]; NaN where the conicity is negative or NaN.
-
-    Raises
-    ------
-    ConicityError
-        Non-positive ``r0`` or ``e0``.
+    Only positive conicities are passed on; where ``tan γe ≤ 0`` (Δr = 0 over the whole
+    oscillation, e.g. E4 below 1.7 mm) or NaN there is no kinematic oscillation and the
+    wavelength is NaN, without the per-call warning of the curving function.
     """
-    lam = np.asarray(conicity, dtype=float)
-    r0a = np.asarray(r0, dtype=float)
-    e0a = np.asarray(e0, dtype=float)
-    if np.any(~np.isfinite(r0a)) or np.any(r0a <= 0) or np.any(~np.isfinite(e0a)) or np.any(e0a <= 0):
-        raise ConicityError(f"r0 and e0 must be positive lengths [mm], got r0={r0!r}, e0={e0!r}")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = 2.0 * np.pi * np.sqrt(e0a * r0a / lam)
-    return np.where(lam >= 0, out, np.nan)
-
-
-def klingel_frequency(conicity, speed, r0, e0=750.0) -> np.ndarray:
-    """Kinematic (Klingel) frequency ``f = v / L`` [Hz] (``methods.md`` §3.6).
-
-    Parameters
-    ----------
-    conicity : array_like
-        ``tan γe`` [-].
-    speed : float or array_like
-        Running speed [mm/s] (1 km/h = 1000/3.6 mm/s); broadcast against ``conicity``.
-    r0, e0 : float
-        As for :func:`klingel_wavelength` [mm].
-
-    Returns
-    -------
-    ndarray
-        Frequency [Hz].
-    """
-    v = np.asarray(speed, dtype=float)
-    if np.any(~np.isfinite(v)) or np.any(v < 0):
-        raise ConicityError(f"speed must be finite and non-negative [mm/s], got {speed!r}")
-    return v / klingel_wavelength(conicity, r0, e0)
+    tg = np.asarray(tan_gamma_e, dtype=float)
+    out = np.full(tg.shape, np.nan)
+    pos = np.isfinite(tg) & (tg > 0)
+    if pos.any():
+        out[pos] = klingel_wavelength(tg[pos], r0, e0)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -890,7 +868,9 @@ class ConicityResult:
     r0, e0 : float
         Radii used for the Klingel values [mm].
     wavelength : ndarray
-        Klingel wavelength per amplitude [mm] (:func:`klingel_wavelength`).
+        Klingel wavelength ``L = 2π √(e0 r0 / tan γe)`` per amplitude [mm]
+        (:func:`wrprofile.curving.klingel_wavelength`, ``methods.md`` §3.6); NaN where
+        ``tan γe ≤ 0``.
     unconfirmed : tuple of str
         The unconfirmed choices this result depends on.
     source : str
@@ -923,8 +903,9 @@ class ConicityResult:
         object.__setattr__(self, "nonlinearity", dict(self.nonlinearity))
 
     def frequency(self, speed) -> np.ndarray:
-        """Klingel frequency per amplitude [Hz] at ``speed`` [mm/s]."""
-        return klingel_frequency(self.tan_gamma_e, speed, self.r0, self.e0)
+        """Klingel frequency ``f = v / L`` per amplitude [Hz] at ``speed`` [mm/s]
+        (:func:`wrprofile.curving.klingel_frequency`; 1 km/h = 1000/3.6 mm/s)."""
+        return klingel_frequency(self.wavelength, speed)
 
     def to_dataframe(self):
         """One row per amplitude, unit-suffixed columns (pandas imported here, at the edge)."""
@@ -1028,7 +1009,7 @@ def conicity_function(
         max_amplitude=_max_amplitude(p),
         r0=float(r0),
         e0=float(e0),
-        wavelength=klingel_wavelength(tg, r0, e0),
+        wavelength=_wavelength(tg, r0, e0),
         unconfirmed=tuple(unconfirmed),
         source=delta_r.source,
     )
