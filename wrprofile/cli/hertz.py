@@ -30,10 +30,13 @@ def _finite_or_none(v):
 
 
 def _radius(text: str) -> float:
+    import argparse
+
     try:
         return float(text)
     except ValueError:
-        raise HertzError(f"radius {text!r} is not a number; give mm (convex positive, concave negative) or inf") from None
+        raise argparse.ArgumentTypeError(
+            f"radius {text!r} is not a number; give mm (convex positive, concave negative) or inf") from None
 
 
 def register(sub) -> None:

@@ -1,0 +1,108 @@
+"""``wrprofile derailment``: Nadal and Weinstock flange-climbing limits and the axle check (``methods.md`` §6).
+
+The flange angle comes from ``--flange-angle`` [deg] or from a wheel profile
+(``--flange-angle-from`` W: the profile's maximum flank angle).  With ``--y-flanging``
+and ``--q-flanging`` [N] (and optionally ``--y-other``/``--q-other`` of the other wheel)
+the measured forces are checked.  ``--table`` prints the β × μ table instead.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+from wrprofile.errors import SetupError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "derailment",
+        help="Nadal and Weinstock flange-climbing limits, the axle check of measured Y and Q, the β×μ table",
+        description="Flange climbing (methods.md 6): Nadal (tan β − μ)/(1 + μ tan β) and Weinstock Nadal + μ; "
+                    "with measured wheel forces [N] the Y/Q of the flanging wheel and the axle sum "
+                    "|Yf/Qf| + |Yn/Qn| are checked. Angles in degrees at this edge.",
+    )
+    p.add_argument("--flange-angle", type=float, metavar="DEG",
+                   help="flange angle β, the flange contact tangent to the horizontal [deg] (S1002: 70)")
+    p.add_argument("--flange-angle-from", metavar="W",
+                   help="take β as the maximum flank angle of this wheel profile (file or standard name)")
+    p.add_argument("--friction", type=float, metavar="MU", help="friction coefficient at the flange μ [-]")
+    p.add_argument("--y-flanging", type=float, metavar="N", help="lateral force of the flanging wheel [N]")
+    p.add_argument("--q-flanging", type=float, metavar="N", help="vertical force of the flanging wheel [N]")
+    p.add_argument("--y-other", type=float, metavar="N", help="lateral force of the other wheel [N]")
+    p.add_argument("--q-other", type=float, metavar="N", help="vertical force of the other wheel [N]")
+    p.add_argument("--table", action="store_true",
+                   help="print the Nadal and Weinstock limits for β = 20…80° (5° steps) and μ = 0.1…0.5 (0.05 steps)")
+    p.add_argument("--strict", action="store_true", help="exit with status 1 when a limit is exceeded")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(func=run)
+
+
+def _flange_angle(args) -> tuple[float, str]:
+    if args.flange_angle is not None and args.flange_angle_from is not None:
+        raise SetupError("give the flange angle once: --flange-angle DEG or --flange-angle-from WHEEL")
+    if args.flange_angle is not None:
+        return math.radians(args.flange_angle), "given"
+    if args.flange_angle_from is not None:
+        from wrprofile.cli._pair import load_pair_profile
+        from wrprofile.derailment import flange_angle_from_profile
+
+        wheel = load_pair_profile(args.flange_angle_from, "wheel", "right")
+        return flange_angle_from_profile(wheel), f"maximum flank angle of {wheel.label}"
+    raise SetupError("missing --flange-angle DEG (or --flange-angle-from WHEEL), e.g. --flange-angle 70")
+
+
+def _table(args) -> int:
+    from wrprofile.derailment import limit_table
+
+    t = limit_table()
+    if args.json:
+        rows = t.to_dataframe().to_dict(orient="records")
+        print(json.dumps({"rows": rows}, indent=2, allow_nan=False))
+        return 0
+    mus = list(t.friction)
+    for name, values in (("Nadal limit (Y/Q)", t.nadal), ("Weinstock limit (axle sum)", t.weinstock)):
+        print(f"{name}; rows β [deg], columns μ")
+        print("β\\μ   " + " ".join(f"{m:7.2f}" for m in mus))
+        for i, b in enumerate(t.flange_angle):
+            print(f"{math.degrees(b):5.1f} " + " ".join(f"{v:7.3f}" for v in values[i]))
+        print()
+    return 0
+
+
+def run(args) -> int:
+    from wrprofile.derailment import check_axle, nadal_limit, weinstock_limit
+
+    if args.table:
+        return _table(args)
+    beta, beta_source = _flange_angle(args)
+    if args.friction is None:
+        raise SetupError("missing --friction MU (the friction coefficient at the flange, e.g. 0.35)")
+    mu = args.friction
+    data = {
+        "flange_angle_deg": math.degrees(beta), "flange_angle_source": beta_source, "friction": mu,
+        "nadal_limit": float(nadal_limit(beta, mu)), "weinstock_limit": float(weinstock_limit(beta, mu)),
+    }
+    exceeded = False
+    forces = (args.y_flanging, args.q_flanging)
+    other = (args.y_other, args.q_other)
+    if any(v is not None for v in forces + other):
+        if None in forces:
+            raise SetupError("the axle check needs both --y-flanging and --q-flanging [N]")
+        if (args.y_other is None) != (args.q_other is None):
+            raise SetupError("give both --y-other and --q-other [N] (the non-flanging wheel) or neither")
+        c = check_axle(args.y_flanging, args.q_flanging, args.y_other, args.q_other, flange_angle=beta, friction=mu)
+        data["yq_flanging"] = float(c.yq_flanging)
+        data["nadal_exceeded"] = bool(c.nadal_exceeded)
+        if args.y_other is not None:
+            data["yq_other"] = float(c.yq_other)
+            data["axle_sum"] = float(c.axle_sum)
+            data["weinstock_exceeded"] = bool(c.weinstock_exceeded)
+        exceeded = bool(c.nadal_exceeded) or bool(c.weinstock_exceeded)
+        data["verdict"] = "limit exceeded" if exceeded else "below the limits"
+    if args.json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+    else:
+        for k, v in data.items():
+            print(f"{k}: {v:.4g}" if isinstance(v, float) else f"{k}: {v}")
+    return 1 if (exceeded and args.strict) else 0
