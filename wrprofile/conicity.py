@@ -119,6 +119,9 @@ _UNCONFIRMED_METHODS = {
     "arcsine weight 1/sqrt(yhat^2 - (y - y_c)^2) (methods.md 3.4)",
 }
 _BISECTION_STEPS = 64
+#: Δr values within this fraction of max|Δr| of zero are taken as exactly zero (rounding
+#: noise of the contact search on a Δr = 0 plateau) [-].
+SNAP_ZERO = 1e-12
 
 
 def _check_choice(value, valid: tuple[str, ...], name: str) -> str:
@@ -139,6 +142,11 @@ class _Pieces:
 
     def __init__(self, delta_r: DeltaRFunction):
         x, left, right = delta_r.breakpoints()
+        # Rounding noise of a contact search (|Δr| ~ 1e-13 mm on a Δr = 0 plateau, E4)
+        # is set to exactly 0, so that plateaus are recognised: |Δr| <= SNAP_ZERO * max|Δr|.
+        vmax = max(float(np.max(np.abs(left))), float(np.max(np.abs(right))), 1e-300)
+        left = np.where(np.abs(left) <= SNAP_ZERO * vmax, 0.0, left)
+        right = np.where(np.abs(right) <= SNAP_ZERO * vmax, 0.0, right)
         self.x = x
         self.v0 = right[:-1]
         self.v1 = left[1:]
@@ -153,7 +161,6 @@ class _Pieces:
         )
         self.nseg = x.size - 1
         self.source = delta_r.source
-        vmax = max(float(np.max(np.abs(left))), float(np.max(np.abs(right))), 1e-300)
         self.scale = vmax * float(x[-1] - x[0])
 
     def seg_right(self, y):
@@ -411,15 +418,16 @@ class _Ragged:
         return np.bincount(self.owner, weights=part, minlength=n)
 
 
-def _segment_time(h, qa, qb, d):
+def _segment_time(h, qa, qb, d, tol):
     """``∫ dy / √Q`` over segments (closed form, see the module docstring).
 
     ``(2h/√D) atan(√D/σ)`` for ``D > 0``, ``2h/σ`` for ``D = 0``,
     ``(2h/√−D) atanh(√−D/σ)`` for ``D < 0`` with ``σ = √Qa + √Qb``; ``atan2`` and
     ``atanh`` of a small argument keep full relative precision, so no series is needed
-    as ``D → 0``.  Returns the integrals and a mask of segments where ``Q`` dips below
-    zero inside (``D < 0`` and ``√−D ≥ σ``: no valid oscillation).  ``+inf`` where
-    ``Q ≡ 0`` on a segment of positive length (Δr = 0 over the whole oscillation).
+    as ``D → 0``.  For ``D < 0`` (Δr falling) ``Q`` is convex; if ``√−D ≥ σ`` it
+    touches or crosses zero inside: below ``−tol`` [mm²] there is no valid oscillation
+    (flagged), otherwise the wheelset creeps through a point of zero velocity and the
+    time is ``+inf``.  ``+inf`` also where ``Q ≡ 0`` (Δr = 0 over the segment).
     """
     sig = np.sqrt(qa)
     sig += np.sqrt(qb)
@@ -433,10 +441,17 @@ def _segment_time(h, qa, qb, d):
         if rest.size:
             rn, sn, hn, dn = r[rest], sig[rest], h[rest], d[rest]
             ratio = rn / sn
-            okn = (dn == 0) | (ratio < 1.0)
             t_neg = 2.0 * hn * np.arctanh(np.where(ratio < 1.0, ratio, 0.0)) / rn
-            out[rest] = np.where(dn == 0, 2.0 * hn / sn, np.where(okn, t_neg, np.nan))
-            bad[rest] = ~okn
+            # minimum of the convex Q(t) = Qa + β t − D t², β = Qb − Qa + D
+            qa_n, qb_n = qa[rest], qb[rest]
+            beta = qb_n - qa_n + dn
+            t_star = np.clip(beta / (2.0 * dn), 0.0, 1.0)
+            q_min = qa_n + beta * t_star - dn * t_star * t_star
+            dips = ~(ratio < 1.0) & (dn < 0)
+            invalid = dips & (q_min < -tol)
+            out[rest] = np.where(dn == 0, 2.0 * hn / sn, np.where(dips, np.inf, t_neg))
+            out[rest[invalid]] = np.nan
+            bad[rest] = invalid
     out[h <= 0] = 0.0
     return out, bad
 
@@ -462,7 +477,7 @@ def _reference_closed_form(p: _Pieces, c, a, ym, yp):
     neg = (qa < -tol) | (qb < -tol)
     h = r.yb - r.ya
     d = 0.5 * p.slope[k] * h * h
-    t, bad = _segment_time(h, np.maximum(qa, 0.0), np.maximum(qb, 0.0), d)
+    t, bad = _segment_time(h, np.maximum(qa, 0.0), np.maximum(qb, 0.0), d, tol)
     integral = r.total(t, a.size)
     invalid = np.zeros(a.size, dtype=bool)
     invalid[r.owner[bad | neg]] = True
