@@ -161,6 +161,23 @@ class _Scan:
         best = min((res.x, a, b, self.s[k]), key=g)
         return float(best)
 
+    def stationary(self, comp: int, i0: int, i1: int, *, maximum: bool) -> float:
+        """Arc length of the extremum of ``y(s)`` (``comp=0``) or ``z(s)`` (``comp=1``) on ``[s[i0], s[i1]]``.
+
+        The dense-scan extremum, refined as the root of the derivative (well conditioned
+        even where the curve is flat, unlike a search on the value itself).
+        """
+        values = (self.y, self.z)[comp]
+        deriv = (self.dy, self.dz)[comp]
+        lo, hi = min(i0, i1), max(i0, i1)
+        seg = values[lo : hi + 1]
+        k = lo + int(np.argmax(seg) if maximum else np.argmin(seg))
+        a, b = max(k - 1, lo), min(k + 1, hi)
+        f = lambda t: float(self.profile.curve(t, 1)[comp])  # noqa: E731
+        for u, v in ((a, k), (k, b)):
+            if u < v and deriv[u] * deriv[v] < 0:
+                return float(brentq(f, self.s[u], self.s[v], xtol=_XTOL))
+        return float(self.s[k])
 
 def _check_depth(value: float, what: str) -> float:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -285,12 +302,12 @@ def wheel_measures(
 
     # flange tip: largest z (largest radius) of the curve
     i_tip = int(np.argmax(sc.z))
-    s_tip = sc.extremum(sc.z, 0, sc.s.size - 1, lambda t: profile.curve(t)[1], maximum=True)
+    s_tip = sc.stationary(1, 0, sc.s.size - 1, maximum=True)
     y_tip, z_tip = sc.point(s_tip)
 
     # flange back
     ref = flange_back
-    s_in = sc.extremum(sc.y, 0, i_tip, lambda t: profile.curve(t)[0], maximum=False)
+    s_in = sc.stationary(0, 0, i_tip, maximum=False)
     y_in, _ = sc.point(s_in)
     ty, tz = sc.tangent(s_in)
     tilt = math.atan2(abs(ty), abs(tz))
@@ -377,7 +394,7 @@ def max_flange_angle(profile: Profile, **kwargs) -> float:
 
 # ============================================================================ rails
 def _top(sc: _Scan) -> float:
-    return sc.extremum(sc.z, 0, sc.s.size - 1, lambda t: sc.profile.curve(t)[1], maximum=False)
+    return sc.stationary(1, 0, sc.s.size - 1, maximum=False)
 
 
 def highest_point(profile: Profile) -> tuple[float, float]:
@@ -443,7 +460,7 @@ def gauge_point(profile: Profile, depth: float = GAUGE_DEPTH) -> GaugePoint:
     s_top = _top(sc)
     s_d, _ = _depth_crossings(sc, s_top, depth)
     i_d, i_top = sc.index(s_d), sc.index(s_top)
-    s = sc.extremum(sc.y, i_d, i_top, lambda t: profile.curve(t)[0], maximum=False)
+    s = sc.stationary(0, i_d, i_top, maximum=False)
     if sc.point(s_d)[0] <= sc.point(s)[0]:
         s = s_d
     return GaugePoint(*sc.point(s))
