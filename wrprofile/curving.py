@@ -295,7 +295,7 @@ class CurvingResult:
             object.__setattr__(self, name, _ro(getattr(self, name)))
         for name in ("reached_by_jump", "needs_flange"):
             object.__setattr__(self, name, _ro(getattr(self, name), bool))
-        object.__setattr__(self, "status", _ro(getattr(self, "status"), object))
+        object.__setattr__(self, "status", _ro(self.status, object))
 
     def to_dataframe(self):
         """One row per curve radius, unit-suffixed columns."""

@@ -699,8 +699,8 @@ def hertz_contact(
 
     >>> r = hertz_contact(60000, 460, 300, r_y2=300, young_wheel=210000, young_rail=210000,
     ...                   poisson_wheel=0.25, poisson_rail=0.25)
-    >>> round(float(r.a), 2), round(float(r.b), 2), round(float(r.max_pressure))
-    (6.74, 3.21, 1326)
+    >>> round(float(r.a), 3), round(float(r.b), 3), round(float(r.max_pressure), 1)
+    (6.739, 3.205, 1326.5)
     """
     _check_method(method)
     mu = _check_friction(friction)
@@ -856,10 +856,12 @@ def _gap_deviation(setup, side: str, wheel_y, rail_y, half_width, samples: int =
     mid = samples // 2
     B0 = Bs[..., mid]
     u = np.linspace(0.0, 1.0, mid + 1)
-    weight = 2.0 * (1.0 - u)
+    # trapezoid weights of 2 (1 − u) du on the uniform grid (np.trapezoid needs numpy 2)
+    weight = 2.0 * (1.0 - u) * np.full(u.size, u[1] - u[0])
+    weight[[0, -1]] *= 0.5
     with np.errstate(invalid="ignore", divide="ignore"):
-        plus = np.trapezoid(weight * Bs[..., mid:], u, axis=-1) / B0
-        minus = np.trapezoid(weight * Bs[..., mid::-1], u, axis=-1) / B0
+        plus = np.sum(weight * Bs[..., mid:], axis=-1) / B0
+        minus = np.sum(weight * Bs[..., mid::-1], axis=-1) / B0
     return np.maximum(np.abs(plus - 1.0), np.abs(minus - 1.0))
 
 
