@@ -313,7 +313,7 @@ def test_along_table_no_warning_when_all_valid():
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [(dict(wheel_load=0.0), "positive"), (dict(method="x"), "table, table-linear, exact"), (dict(load_sharing="x"), "full, equal"),
+    [(dict(wheel_load=0.0), "positive"), (dict(wheel_load=[1e5, 1e5]), "one per shift"), (dict(method="x"), "table, table-linear, exact"), (dict(load_sharing="x"), "full, equal"),
      (dict(invalid="x"), "nan, keep"), (dict(poisson_rail=0.7), "Poisson")],
 )
 def test_along_table_bad_options(kwargs, match):

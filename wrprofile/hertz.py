@@ -957,7 +957,13 @@ def hertz_along_table(
     y = _table_array(table, "y")
     loads = {}
     for side, value in (("left", wheel_load), ("right", wheel_load if wheel_load_right is None else wheel_load_right)):
-        q = np.broadcast_to(np.asarray(value, dtype=float), y.shape).astype(float)
+        try:
+            q = np.broadcast_to(np.asarray(value, dtype=float), y.shape).astype(float)
+        except ValueError:
+            raise HertzError(
+                f"wheel load of the {side} wheel has shape {np.shape(value)}; give one value or one per shift "
+                f"({y.size})"
+            ) from None
         if not np.all(np.isfinite(q) & (q > 0)):
             bad = q[~(np.isfinite(q) & (q > 0))][0]
             raise HertzError(f"wheel load of the {side} wheel {bad} N: it must be positive and finite")
