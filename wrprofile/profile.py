@@ -22,9 +22,12 @@ fold-backs (a flange back that overhangs) are allowed.  Its two coordinate funct
 * interpolating cubic splines for analytic (standard) profiles, which are sampled
   densely from their exact definition; and
 * cubic smoothing splines (``scipy.interpolate.make_smoothing_spline``) for measured
-  profiles, with the smoothing strength chosen by **generalised cross-validation**
-  (Craven & Wahba 1979) independently for ``y(s)`` and ``z(s)`` unless given
-  explicitly (``smoothing=``).  The chosen value is reported in the provenance.
+  profiles, with the smoothing strength chosen automatically by the **discrepancy
+  principle** for ``y(s)`` and ``z(s)`` independently: the rms distance between the
+  points and the curve equals the measurement noise estimated robustly from the points
+  themselves (:func:`noise_level`); clean data (noise below 1e-5 mm) are interpolated.
+  Generalised cross-validation (``smoothing="gcv"``) and a fixed ``lam`` are options.
+  The residual is reported (``smoothing_description``).
 
 Over the *running band* (the longest stretch of the curve on which ``y`` increases) the
 profile is also a graph ``z(y)``; ``z_at``, ``slope`` and ``curvature`` evaluate it.
@@ -124,10 +127,13 @@ class Profile:
         description in either case.
     provenance : Provenance
         Source and every conversion applied.
-    smoothing : float or None
+    smoothing : float, "gcv" or None
         Smoothing-spline parameter ``lam`` of ``make_smoothing_spline`` for both
-        coordinate functions; ``None`` chooses it by generalised cross-validation
-        (measured data) or interpolates (analytic profiles); ``0`` interpolates.
+        coordinate functions.  ``None`` (default) chooses it automatically for measured
+        data by the discrepancy principle (the rms distance between points and curve
+        equals the noise estimated from the points, :func:`noise_level`) and
+        interpolates analytic profiles; ``"gcv"`` uses generalised cross-validation;
+        ``0`` interpolates.
     analytic : bool
         True for points sampled from an exact definition (standards); such profiles
         are interpolated, never smoothed.
@@ -154,7 +160,9 @@ class Profile:
         object.__setattr__(self, "y", _frozen(self.y))
         object.__setattr__(self, "z", _frozen(self.z))
         _validate_points(self.y, self.z, self.kind, self.side, self.label)
-        if self.smoothing is not None and not (np.isfinite(self.smoothing) and self.smoothing >= 0):
+        if self.smoothing not in (None, "gcv") and not (
+            isinstance(self.smoothing, (int, float)) and np.isfinite(self.smoothing) and self.smoothing >= 0
+        ):
             raise ProfileError(
                 f"{self.label}: smoothing must be a non-negative number or None (automatic), got {self.smoothing!r}"
             )
@@ -238,7 +246,8 @@ class Profile:
         if self.smoothing == 0:
             return "interpolating cubic spline (smoothing=0)"
         rms, mx = self.smoothing_residual
-        how = "strength chosen by generalised cross-validation" if self.smoothing is None else f"lam={self.smoothing:g}"
+        how = {None: "strength by the discrepancy principle: rms residual = noise estimated from the points",
+               "gcv": "strength chosen by generalised cross-validation"}.get(self.smoothing, f"lam={self.smoothing}")
         return f"cubic smoothing spline in arc length ({how}); points to curve rms {rms:.4f} mm, max {mx:.4f} mm"
 
     def curve(self, s, nu: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -353,26 +362,49 @@ class Profile:
         dy, dz = self.curve(s, 1)
         return dz / dy
 
-    def curvature(self, y) -> np.ndarray:
+    @property
+    def curvature_window(self) -> float:
+        """Default window of :meth:`curvature` [mm]: 0 for exact or interpolated data,
+        ``CURVATURE_WINDOW`` for measured (smoothed) data."""
+        return 0.0 if (self.analytic or self.smoothing == 0) else CURVATURE_WINDOW
+
+    def curvature(self, y, *, window: float | None = None) -> np.ndarray:
         """Curvature ``kappa = z'' / (1 + z'^2)^(3/2)`` of the graph ``z(y)`` [1/mm].
 
         With ``z`` downwards, ``kappa > 0`` where ``z`` has a local minimum: a convex
         rail head, a laterally hollow (concave) wheel tread (``methods.md`` §2.3).
-        Computed from the parametric curve, ``(y' z'' - z' y'') / (y'^2 + z'^2)^(3/2)``.
+
+        Parameters
+        ----------
+        y : array_like
+            Lateral positions on the running band [mm].
+        window : float, optional
+            ``0``: the pointwise curvature of the smooth curve,
+            ``(y' z'' - z' y'') / (y'^2 + z'^2)^(3/2)``.  ``> 0``: the curvature of the
+            least-squares parabola fitted to the smooth curve over an arc of this length
+            [mm] centred on the point, in the local tangent frame — the curvature that a
+            contact patch of that width sees, insensitive to residual measurement noise
+            and single bad points (the quantisation noise of 1e-6 mm in CONTACT's
+            ``circ_r100.prw`` alone gives 1-2 % pointwise errors at its 0.1 mm spacing).
+            Default :attr:`curvature_window` (0 for analytic or interpolated profiles,
+            ``CURVATURE_WINDOW`` = 4 mm for measured ones).
         """
         s = self.s_at(y)
-        dy, dz = self.curve(s, 1)
-        ddy, ddz = self.curve(s, 2)
-        return (dy * ddz - dz * ddy) / np.hypot(dy, dz) ** 3
+        w = self.curvature_window if window is None else float(window)
+        if w <= 0:
+            dy, dz = self.curve(s, 1)
+            ddy, ddz = self.curve(s, 2)
+            return (dy * ddz - dz * ddy) / np.hypot(dy, dz) ** 3
+        return _window_curvature(self, s, w)
 
-    def lateral_radius(self, y) -> np.ndarray:
+    def lateral_radius(self, y, *, window: float | None = None) -> np.ndarray:
         """Signed lateral radius of curvature, convex positive, concave negative [mm].
 
         For a rail the material lies at larger ``z``, so convex means ``kappa > 0``; for a
         wheel it lies at smaller ``z`` (towards the axle), so convex means
-        ``kappa < 0``.  Straight parts give ``inf``.
+        ``kappa < 0``.  Straight parts give ``inf``.  ``window`` as in :meth:`curvature`.
         """
-        k = self.curvature(y)
+        k = self.curvature(y, window=window)
         sign = 1.0 if self.kind == "rail" else -1.0
         with np.errstate(divide="ignore"):
             return np.where(k == 0.0, np.inf, sign / k)
@@ -383,6 +415,31 @@ class Profile:
         n = int(math.floor((hi - lo) / spacing)) + 1
         y = lo + spacing * np.arange(n)
         return y, self.z_at(y)
+
+
+#: Arc length over which the curvature of measured profiles is taken [mm] (see Profile.curvature).
+CURVATURE_WINDOW = 4.0
+
+
+def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int = 41) -> np.ndarray:
+    """Curvature of the least-squares parabola through the smooth curve around ``s``."""
+    total = profile.arc_length[-1]
+    s = np.asarray(s, dtype=float)
+    t = np.linspace(-0.5 * window, 0.5 * window, n)
+    sk = np.clip(s[..., None] + t, 0.0, total)
+    y0, z0, ty, tz, _, _ = profile.curve_jet(s)
+    norm = np.hypot(ty, tz)
+    ty, tz = ty / norm, tz / norm
+    yk, zk, *_ = profile.curve_jet(sk)
+    dy, dz = yk - y0[..., None], zk - z0[..., None]
+    xi = dy * ty[..., None] + dz * tz[..., None]
+    eta = -dy * tz[..., None] + dz * ty[..., None]
+    # normal equations of eta = a xi^2 + b xi + c
+    X = np.stack((xi * xi, xi, np.ones_like(xi)), axis=-1)
+    A = np.einsum("...ki,...kj->...ij", X, X)
+    r = np.einsum("...ki,...k->...i", X, eta)
+    a, b, _ = np.moveaxis(np.linalg.solve(A, r[..., None])[..., 0], -1, 0)
+    return 2.0 * a / (1.0 + b * b) ** 1.5
 
 
 _FIT_CACHE: dict = {}
@@ -404,14 +461,81 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
     if analytic or smoothing == 0:
         out = CubicSpline(s, y), CubicSpline(s, z), (0.0, 0.0)
     else:
-        sy = make_smoothing_spline(s, y, lam=smoothing)
-        sz = make_smoothing_spline(s, z, lam=smoothing)
+        if smoothing is None:
+            (sy, _), (sz, _) = _discrepancy_fit(s, y), _discrepancy_fit(s, z)
+        else:
+            lam = None if smoothing == "gcv" else float(smoothing)
+            sy = make_smoothing_spline(s, y, lam=lam)
+            sz = make_smoothing_spline(s, z, lam=lam)
         res = np.hypot(sy(s) - y, sz(s) - z)
         out = sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()))
     if len(_FIT_CACHE) >= _FIT_CACHE_SIZE:
         _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
     _FIT_CACHE[key] = out
     return out
+
+
+def noise_level(s: np.ndarray, x: np.ndarray) -> float:
+    """Robust estimate of the measurement noise of ``x(s)`` [same unit as ``x``].
+
+    Each interior point is compared with the cubic through its four neighbours
+    (``i-2, i-1, i+1, i+2``, Lagrange form, any spacing).  For white noise of standard
+    deviation σ the difference has variance ``σ² (1 + Σ L_k²)``; the smooth curve itself
+    contributes only ``O(h⁴)`` (the fourth derivative), negligible at profile-gauge point
+    spacings.  σ is the normalised median absolute difference times 1.4826 (consistent
+    for Gaussian noise), so isolated outliers do not inflate it.
+    """
+    n = s.size
+    if n < 7:
+        return 0.0
+    i = np.arange(2, n - 2)
+    nb = np.stack((i - 2, i - 1, i + 1, i + 2))
+    sk, si = s[nb], s[i]
+    L = np.ones_like(sk)
+    for k in range(4):
+        for j in range(4):
+            if j != k:
+                L[k] *= (si - sk[j]) / (sk[k] - sk[j])
+    d = x[i] - np.sum(L * x[nb], axis=0)
+    w = np.sqrt(1.0 + np.sum(L * L, axis=0))
+    return float(1.4826 * np.median(np.abs(d) / w))
+
+
+#: Below this estimated noise the data are treated as exact and interpolated [mm].
+EXACT_NOISE = 1e-9
+
+
+def _discrepancy_fit(s: np.ndarray, x: np.ndarray):
+    """Smoothing spline of ``x(s)`` whose rms residual equals the estimated noise.
+
+    Morozov's discrepancy principle (Morozov 1966; Wahba 1990, *Spline Models for
+    Observational Data*, §4.2): the smoothing parameter ``lam`` of
+    ``make_smoothing_spline`` is the one for which ``rms(fit - x) = σ̂``, with σ̂ from
+    :func:`noise_level`, found by Brent's method on ``log10 lam``.  Unlike generalised
+    cross-validation it does not over-smooth clean but unevenly spaced data (GCV smoothed
+    CONTACT's Manchester UIC60 rail by 0.18 mm rms, turning its R300 crown into R240 and
+    moving the S1002 contact jump from 0.21 to 0.04 mm), and it needs about 10 fits
+    instead of GCV's 40 evaluations.  Returns the spline and ``lam`` (0 = interpolation).
+    """
+    from scipy.optimize import brentq
+
+    sigma = noise_level(s, x)
+    if sigma < EXACT_NOISE:
+        return make_smoothing_spline(s, x, lam=0.0), 0.0
+
+    def excess(loglam):
+        f = make_smoothing_spline(s, x, lam=10.0**loglam)
+        return math.log(float(np.sqrt(np.mean((f(s) - x) ** 2))) + 1e-300) - math.log(sigma)
+
+    lo, hi = -12.0, 8.0
+    if excess(lo) >= 0:
+        loglam = lo
+    elif excess(hi) <= 0:
+        loglam = hi
+    else:
+        loglam = brentq(excess, lo, hi, xtol=0.02)
+    lam = 10.0**loglam
+    return make_smoothing_spline(s, x, lam=lam), lam
 
 
 def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: str) -> None:

@@ -74,11 +74,16 @@ def add_pair_arguments(parser: argparse.ArgumentParser, *, shifts: bool = True) 
                        help="lateral shifts of the wheelset [mm] (default -10:10:0.1); write --y=-5:5:0.1")
 
 
-def load_pair_profile(spec: str, kind: str, side: str):
-    """A profile from a file path or a standard name (via ``wrprofile.io.load_profile``)."""
+def load_pair_profile(spec: str, kind: str, side: str, *, align: bool = True):
+    """A profile from a file path or a standard name (via ``wrprofile.io.load_profile``).
+
+    ``align=False`` keeps a file's own origin (rails placed by ``--rail-origin-offset``).
+    """
     from wrprofile.io import load_profile
 
-    return load_profile(spec, kind=kind, side=side)
+    if align:
+        return load_profile(spec, kind=kind, side=side)
+    return load_profile(spec, kind=kind, side=side, align=False)
 
 
 def setup_from_args(args) -> Setup:
@@ -94,8 +99,9 @@ def setup_from_args(args) -> Setup:
     return Setup(
         wheel_left=load_pair_profile(wl, "wheel", "left"),
         wheel_right=load_pair_profile(wr, "wheel", "right"),
-        rail_left=load_pair_profile(rl, "rail", "left"),
-        rail_right=load_pair_profile(rr, "rail", "right"),
+        # rails placed by their origins keep the files' own origins
+        rail_left=load_pair_profile(rl, "rail", "left", align=args.rail_origin_offset is None),
+        rail_right=load_pair_profile(rr, "rail", "right", align=args.rail_origin_offset is None),
         gauge=args.gauge,
         gauge_depth=args.gauge_depth,
         inclination=inclination,
