@@ -276,7 +276,7 @@ def _read_simpack_points(path: Path, kind: str) -> Profile:
     independent of it.
     """
     text = path.read_text(encoding="latin-1")
-    opt = {k: float(v) for k, v in re.findall(r"^\s*([a-z.]+)\s*=\s*([-+0-9.eE]+)", text, re.M)}
+    opt = {k: float(v) for k, v in re.findall(r"^\s*([a-z.]+)\s*=\s*([-+0-9.eE]+)", text, re.MULTILINE)}
     for key in ("shift.y", "shift.z", "rotate", "mirror.z", "point.dist.min"):
         assert opt.get(key, 0.0) == 0.0, f"{path.name}: option {key} is not handled by this test reader"
     block = text.split("point.begin", 1)[1].split("point.end", 1)[0]

@@ -143,7 +143,7 @@ def test_profiles_3_2_arc_centres(name):
 
 def _exact_width_at_depth(curve: st.PiecewiseCurve, depth: float) -> float:
     lo, hi = curve.y_range
-    f = lambda y: float(curve.z(y)) - depth  # noqa: E731
+    f = lambda y: float(curve.z(y)) - depth
     return brentq(f, 0.0, hi, xtol=1e-13) - brentq(f, lo, 0.0, xtol=1e-13)
 
 
@@ -162,7 +162,9 @@ def test_profiles_3_3_tangency_widths_and_flank_bottom(name):
     assert float(g.curve.slope(0.5 * (ty + fy))) == n
 
 
-@pytest.mark.parametrize("name,nominal", [("60E1", 72.0), ("54E1", 70.0), ("60E2", 72.0), ("49E1", 67.0), ("56E1", 69.85)])
+@pytest.mark.parametrize(
+    "name,nominal", [("60E1", 72.0), ("54E1", 70.0), ("60E2", 72.0), ("49E1", 67.0), ("56E1", 69.85)]
+)
 def test_profiles_3_3_nominal_head_width_reproduced(name, nominal):
     """The nominal head width is reproduced to <= 0.0004 mm at the tangency."""
     assert abs(st.rail_head_geometry(name).head_width_at_tangency - nominal) <= 0.0004

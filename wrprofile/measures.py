@@ -117,7 +117,7 @@ class _Scan:
     def __init__(self, profile: Profile, ds: float = _SCAN_DS):
         self.profile = profile
         self.length = float(profile.arc_length[-1])
-        n = max(int(math.ceil(self.length / ds)) + 1, 2 * profile.n_points)
+        n = max(math.ceil(self.length / ds) + 1, 2 * profile.n_points)
         self.s = np.linspace(0.0, self.length, n)
         self.y, self.z = profile.curve(self.s)
         self.dy, self.dz = profile.curve(self.s, 1)
@@ -133,9 +133,9 @@ class _Scan:
     def index(self, s: float) -> int:
         return int(np.clip(np.searchsorted(self.s, s), 0, self.s.size - 1))
 
-    def crossing(self, f, values: np.ndarray, i0: int, i1: int, *, forward: bool) -> float | None:
-        """First root of ``f(s)`` scanning from index ``i0`` towards ``i1`` (``values = f(self.s)``)."""
-        lo, hi = (i0, i1) if i0 <= i1 else (i1, i0)
+    def crossing(self, f, values: np.ndarray, lo: int, hi: int, *, last: bool) -> float | None:
+        """The root of ``f(s)`` on ``[s[lo], s[hi]]`` with the smallest (``last=False``) or
+        largest ``s``, refined by Brent's method (``values = f(self.s)``); None if none."""
         v = values[lo : hi + 1]
         sgn = np.sign(v)
         zero = np.flatnonzero(sgn == 0)
@@ -143,7 +143,7 @@ class _Scan:
         cands = [(lo + k, lo + k) for k in zero] + [(lo + k, lo + k + 1) for k in change]
         if not cands:
             return None
-        a, b = min(cands) if forward else max(cands)
+        a, b = max(cands) if last else min(cands)
         if a == b:
             return float(self.s[a])
         return float(brentq(f, self.s[a], self.s[b], xtol=_XTOL))
@@ -173,15 +173,16 @@ class _Scan:
         seg = values[lo : hi + 1]
         k = lo + int(np.argmax(seg) if maximum else np.argmin(seg))
         a, b = max(k - 1, lo), min(k + 1, hi)
-        f = lambda t: float(self.profile.curve(t, 1)[comp])  # noqa: E731
+        f = lambda t: float(self.profile.curve(t, 1)[comp])
         for u, v in ((a, k), (k, b)):
             if u < v and deriv[u] * deriv[v] < 0:
                 return float(brentq(f, self.s[u], self.s[v], xtol=_XTOL))
         return float(self.s[k])
 
-def _check_depth(value: float, what: str) -> float:
+
+def _positive(value: float, what: str, unit: str = "mm") -> float:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ProfileError(f"{what} must be a positive number of mm, got {value!r}")
+        raise ProfileError(f"{what} must be a positive number ({unit}), got {value!r}")
     return float(value)
 
 
@@ -296,7 +297,7 @@ def wheel_measures(
     """
     _need_kind(profile, "wheel", "wheel_measures")
     _check_reference(flange_back)
-    offset = _check_depth(taping_line_offset, "taping_line_offset")
+    offset = _positive(taping_line_offset, "taping_line_offset")
     sc = _Scan(profile)
     label = profile.label
 
@@ -337,8 +338,8 @@ def wheel_measures(
     i_tl = sc.index(s_tl)
 
     def flank_point(z_level: float, what: str) -> float:
-        f = lambda t: float(profile.curve(t)[1]) - z_level  # noqa: E731
-        s = sc.crossing(f, sc.z - z_level, i_tip, i_tl, forward=True)
+        f = lambda t: float(profile.curve(t)[1]) - z_level
+        s = sc.crossing(f, sc.z - z_level, i_tip, i_tl, last=False)
         if s is None:
             raise ProfileError(
                 f"{label}: the flange flank does not reach the {what} height z={z_level:.3f} mm between the flange "
@@ -351,9 +352,7 @@ def wheel_measures(
 
     # flank angle atan2(-z', y') between tip and taping line
     ang = np.arctan2(-sc.dz, sc.dy)
-    s_ang = sc.extremum(
-        ang, i_tip, i_tl, lambda t: math.atan2(-sc.tangent(t)[1], sc.tangent(t)[0]), maximum=True
-    )
+    s_ang = sc.extremum(ang, i_tip, i_tl, lambda t: math.atan2(-sc.tangent(t)[1], sc.tangent(t)[0]), maximum=True)
     dy, dz = sc.tangent(s_ang)
     return WheelMeasures(
         flange_height=z_tip - z_tl,
@@ -410,11 +409,11 @@ def highest_point(profile: Profile) -> tuple[float, float]:
 def _depth_crossings(sc: _Scan, s_top: float, depth: float) -> tuple[float, float]:
     p = sc.profile
     z_lim = sc.point(s_top)[1] + depth
-    f = lambda t: float(p.curve(t)[1]) - z_lim  # noqa: E731
+    f = lambda t: float(p.curve(t)[1]) - z_lim
     v = sc.z - z_lim
     i_top = sc.index(s_top)
-    sg = sc.crossing(f, v, 0, i_top, forward=False)
-    sf = sc.crossing(f, v, i_top, sc.s.size - 1, forward=True)
+    sg = sc.crossing(f, v, 0, i_top, last=True)
+    sf = sc.crossing(f, v, i_top, sc.s.size - 1, last=False)
     if sg is None or sf is None:
         side = "gauge" if sg is None else "field"
         raise ProfileError(
@@ -455,7 +454,7 @@ def gauge_point(profile: Profile, depth: float = GAUGE_DEPTH) -> GaugePoint:
         crown) ``-35.5347``; at 1:20 ``-35.0122`` (``methods.md`` §1.3).
     """
     _need_kind(profile, "rail", "gauge_point")
-    depth = _check_depth(depth, "gauge depth")
+    depth = _positive(depth, "gauge depth")
     sc = _Scan(profile)
     s_top = _top(sc)
     s_d, _ = _depth_crossings(sc, s_top, depth)
@@ -473,7 +472,7 @@ def head_width_at_depth(profile: Profile, depth: float = GAUGE_DEPTH) -> float:
     ``z = z_top + depth`` (60E1 at 14 mm: 71.96267 mm, ``profiles.md`` §3.3).
     """
     _need_kind(profile, "rail", "head_width_at_depth")
-    depth = _check_depth(depth, "depth")
+    depth = _positive(depth, "depth")
     sc = _Scan(profile)
     sg, sf = _depth_crossings(sc, _top(sc), depth)
     return sc.point(sf)[0] - sc.point(sg)[0]
@@ -512,7 +511,7 @@ def head_width(
         above the flank).
     """
     _need_kind(profile, "rail", "head_width")
-    n = _check_depth(flank_inclination, "flank_inclination")
+    n = _positive(flank_inclination, "flank_inclination", "n of 1:n")
     sc = _Scan(profile)
     s_top = _top(sc)
     i_top = sc.index(s_top)
@@ -525,8 +524,8 @@ def head_width(
         dy, dz = sc.tangent(t)
         return math.atan2(abs(dz), dy) - target
 
-    sg = sc.crossing(f, steep, i_top, 0, forward=False)
-    sf = sc.crossing(f, steep, i_top, sc.s.size - 1, forward=True)
+    sg = sc.crossing(f, steep, 0, i_top, last=True)
+    sf = sc.crossing(f, steep, i_top, sc.s.size - 1, last=False)
     if sg is None or sf is None:
         side = "gauge" if sg is None else "field"
         raise ProfileError(
@@ -817,12 +816,12 @@ def compare_profiles(a: Profile, b: Profile, *, fit: FitMode = "translation") ->
     extra = {}
     if fit != "none" and py.size:
         tr, rot, dfit = _fit(proj, py, pz, fit, f"{a.label} vs {b.label}")
-        extra = dict(
-            fitted_translation=tr,
-            fitted_rotation=rot,
-            fitted_max_distance=float(np.abs(dfit).max()),
-            fitted_rms_distance=float(np.sqrt(np.mean(dfit**2))),
-        )
+        extra = {
+            "fitted_translation": tr,
+            "fitted_rotation": rot,
+            "fitted_max_distance": float(np.abs(dfit).max()),
+            "fitted_rms_distance": float(np.sqrt(np.mean(dfit**2))),
+        }
     return ProfileComparison(
         overlap=(float(y0), float(y1)),
         y=py.copy(),

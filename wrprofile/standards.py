@@ -38,9 +38,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cache, cached_property
 from importlib import resources
-from typing import Protocol, Union
+from typing import Protocol
 
 import numpy as np
 
@@ -120,7 +120,7 @@ class Element(Protocol):
 
     def at_arc_length(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
-    def mirrored(self) -> "Element": ...
+    def mirrored(self) -> Element: ...
 
 
 @dataclass(frozen=True)
@@ -262,7 +262,7 @@ class Polynomial:
         return Polynomial(self.name, -self.y1, -self.y0, c)
 
 
-AnyElement = Union[CircularArc, StraightLine, Polynomial]
+AnyElement = CircularArc | StraightLine | Polynomial
 
 
 @dataclass(frozen=True)
@@ -312,9 +312,7 @@ class PiecewiseCurve:
         bad = ~np.isfinite(y) | (y < lo) | (y > hi)
         if bad.any():
             v = y[bad].ravel()[0]
-            raise ProfileError(
-                f"{self.name}: y = {v!r} mm is outside the definition range [{lo:g}, {hi:g}] mm"
-            )
+            raise ProfileError(f"{self.name}: y = {v!r} mm is outside the definition range [{lo:g}, {hi:g}] mm")
         ends = np.array([e.y1 for e in self.elements])
         return np.clip(np.searchsorted(ends, y, side="left"), 0, len(self.elements) - 1)
 
@@ -414,7 +412,6 @@ class PiecewiseCurve:
         return tuple((float(yj - bridge), float(yj + bridge)) for yj in self.joints[~self.continuous_joints()])
 
 
-
 def _ramp(first: float, spacing: float) -> np.ndarray:
     steps = [first]
     while steps[-1] * GRADING_RATIO < spacing:
@@ -483,9 +480,7 @@ _S1002_ELEMENTS = (
 )
 #: The S1002 definition (sections H ... A, flange back to field side).
 S1002_CURVE = PiecewiseCurve("S1002", _S1002_ELEMENTS)
-_S1002_CHAMFER = StraightLine(
-    "chamfer 45°", 60.0, S1002_CHAMFER_END, float(_S1002_ELEMENTS[-1].z(60.0)) + 60.0, -1.0
-)
+_S1002_CHAMFER = StraightLine("chamfer 45°", 60.0, S1002_CHAMFER_END, float(_S1002_ELEMENTS[-1].z(60.0)) + 60.0, -1.0)
 _S1002_CURVE_CHAMFER = PiecewiseCurve("S1002 with 45° chamfer", _S1002_ELEMENTS + (_S1002_CHAMFER,))
 
 
@@ -798,7 +793,7 @@ def _source(name: str) -> str:
     return S1002_SOURCE if name == "S1002" else RAIL_HEADS[name].source
 
 
-@lru_cache(maxsize=None)
+@cache
 def standard_definition(name: str, *, chamfer: bool = False) -> PiecewiseCurve:
     """The exact definition of a standard profile as a :class:`PiecewiseCurve`.
 
@@ -950,15 +945,13 @@ def parse_csv(text: str, *, label: str = "<csv>") -> tuple[dict[str, str], np.nd
         found = lines[i].strip() if i < len(lines) else "end of file"
         raise ProfileFormatError(f"{label}: expected the column line {CSV_COLUMNS!r} after the header, found {found!r}")
     try:
-        data = np.array(
-            [row.split(",") for row in lines[i + 1 :] if row.strip()], dtype=float
-        ).reshape(-1, 2)
+        data = np.array([row.split(",") for row in lines[i + 1 :] if row.strip()], dtype=float).reshape(-1, 2)
     except ValueError as exc:
         raise ProfileFormatError(f"{label}: malformed data rows ({exc}); expected two numbers per row") from None
     return header, data[:, 0].copy(), data[:, 1].copy()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(n: str, side: str, requested_alias: str | None) -> Profile:
     if side != "right":  # same points and curve (the spline fit is shared)
         return _load(n, "right", requested_alias).with_side(side)
