@@ -1,0 +1,64 @@
+"""``wrprofile contact``: in-process and as a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from wrprofile.cli import main
+
+
+def test_contact_default_pair_to_csv(tmp_path, capsys):
+    out = tmp_path / "c.csv"
+    assert main(["contact", "--y=-2:2:0.5", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "S1002" in text and "60E1" in text and "contact jump" in text
+    df = pd.read_csv(out, comment="#")
+    for col in ("y_mm", "delta_r_mm", "r_left_mm", "r_right_mm", "contact_angle_left_rad", "contact_angle_right_rad",
+                "roll_rad", "wheel_contact_y_left_mm", "wheel_contact_y_right_mm", "rail_contact_y_left_mm",
+                "rail_contact_y_right_mm", "n_contacts_left", "n_contacts_right", "wheel_lateral_radius_left_mm",
+                "wheel_lateral_radius_right_mm", "rail_lateral_radius_left_mm", "rail_lateral_radius_right_mm"):
+        assert col in df.columns
+    assert len(df) == 9
+    assert df.delta_r_mm.iloc[-1] == pytest.approx(-df.delta_r_mm.iloc[0], abs=1e-9)
+
+
+def test_contact_json_summary(capsys):
+    assert main(["contact", "--y=-7:7:0.1", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["roll"] == "solved" and s["n_shifts"] == 141
+    assert any(0.15 < j["y_mm"] < 0.35 for j in s["jumps"])
+    assert 5.0 < s["flange_contact_y_mm"]["right"] < 7.0
+
+
+def test_contact_no_roll_and_inclination(capsys):
+    assert main(["contact", "--y=0:1:0.5", "--no-roll", "--inclination", "1:20", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["roll"] == "none" and s["setup"]["inclination"] == "1:20"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--inclination", "steep"], "cannot parse rail inclination"),
+        (["--y=-60:60:1"], "shift range"),
+        (["--y=1:2"], "START:STOP:STEP"),
+        (["--wheel", "60E1"], "rail given where a wheel is expected"),
+        (["--rail-origin-offset", "1000", "--y=0:0:1"], "never touch"),
+    ],
+)
+def test_contact_bad_input_exits_2(args, message, capsys):
+    assert main(["contact", *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_contact_subprocess_default():
+    run = subprocess.run([sys.executable, "-m", "wrprofile", "contact", "--y=-1:1:1"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "Δr" in run.stdout
