@@ -62,3 +62,32 @@ def test_contact_subprocess_default():
     run = subprocess.run([sys.executable, "-m", "wrprofile", "contact", "--y=-1:1:1"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert "Δr" in run.stdout
+
+
+def test_contact_plot_is_written(tmp_path, capsys):
+    out = tmp_path / "c.png"
+    assert main(["contact", "--y=-7:7:0.2", "--plot", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "figure written" in capsys.readouterr().out
+
+
+def test_plot_functions_return_artists():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from wrprofile.assembly import Setup
+    from wrprofile.contact import contact_table
+    from wrprofile.plotting import plot_contact_angle, plot_delta_r, plot_profile
+
+    t = contact_table(Setup.default(), np.linspace(-3, 3, 31))
+    fig, ax = plt.subplots()
+    arts = plot_delta_r(t, ax)
+    # the Δr line carries both limits at every jump
+    x, y = arts[0].get_data()
+    assert x.size == 2 * (t.y.size + len(t.jumps))
+    assert len(plot_contact_angle(t, ax)) == 2
+    assert plot_profile(t.setup.wheel_right, ax).get_label() == "S1002"
+    plt.close(fig)

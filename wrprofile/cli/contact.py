@@ -20,6 +20,7 @@ def register(sub) -> None:
     add_pair_arguments(p)
     p.add_argument("-o", "--output", metavar="OUT.csv", help="write the full table as CSV (atomic)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--plot", metavar="OUT.png", help="save a figure: Δr, contact angles, contact-point migration")
     p.set_defaults(func=run)
 
 
@@ -59,6 +60,9 @@ def run(args) -> int:
     s = summary(table)
     if args.output:
         s["output"] = args.output
+    if args.plot:
+        _save_plot(table, args.plot)
+        s["plot"] = args.plot
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
@@ -87,4 +91,27 @@ def run(args) -> int:
               else f"no flange contact of the {side} wheel in this range")
     if args.output:
         print(f"table written to {args.output}")
+    if args.plot:
+        print(f"figure written to {args.plot}")
     return 0
+
+
+def _save_plot(table, path) -> None:
+    """Render the summary figure and write it atomically (format from the extension)."""
+    import io
+    from pathlib import Path
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from wrprofile._atomic import atomic_write_bytes
+    from wrprofile.plotting import contact_summary_figure
+
+    fig = contact_summary_figure(table)
+    buf = io.BytesIO()
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    fig.savefig(buf, format=fmt, dpi=110)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())
