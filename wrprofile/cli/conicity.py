@@ -1,0 +1,237 @@
+"""``wrprofile conicity``: the equivalent-conicity function of a wheelset (EN 15302).
+
+Δr either from a table (``--delta-r FILE`` with columns ``y_mm,delta_r_mm``) or from the
+contact of a wheel/rail pair (the pair options of ``wrprofile contact``).  The science is
+in :mod:`wrprofile.conicity`; this module reads, prints and writes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from wrprofile.cli._pair import add_pair_arguments, parse_range, table_from_args
+from wrprofile.conicity import (
+    METHODS,
+    conicity_function,
+    default_amplitudes,
+    max_supported_amplitude,
+)
+from wrprofile.errors import ConicityError, WrProfileError
+
+#: Pair options that make no sense together with ``--delta-r``.
+_PAIR_OPTIONS = ("wheel", "wheel_left", "wheel_right", "rail", "rail_left", "rail_right", "rail_origin_offset")
+_KMH = 1e6 / 3600.0  # 1 km/h in mm/s
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "conicity",
+        help="equivalent conicity tan γe(ŷ) (EN 15302) from a Δr table or a wheel/rail pair",
+        description="Equivalent conicity per EN 15302 (methods.md 3): the conicity function over the "
+                    "amplitudes, the value at the reference amplitude, the nonlinearity parameter and the "
+                    "Δr jumps. Δr from --delta-r FILE (columns y_mm,delta_r_mm) or from the pair options "
+                    "(default S1002 on 60E1 at 1:40 with roll).",
+    )
+    g = p.add_argument_group("conicity")
+    g.add_argument("--delta-r", metavar="FILE",
+                   help="Δr table (CSV with columns y_mm,delta_r_mm; y towards the right rail, Δr = r_right - r_left "
+                        "[mm]) instead of a wheel/rail pair")
+    g.add_argument("--case", help="case to take from a Δr table with a 'case' column (the benchmark's delta_r.csv)")
+    g.add_argument("--amplitudes", metavar="START:STOP:STEP",
+                   help="amplitudes ŷ [mm] (default 0.5:8:0.1); write --amplitudes=1:6:0.1")
+    g.add_argument("--method", choices=METHODS, default="reference",
+                   help="reference (wavelength by integration, the standard's definition; default), harmonic, "
+                        "regression (unweighted, weighting of the standard unconfirmed), regression-weighted "
+                        "(arcsine weight, unconfirmed), quick")
+    g.add_argument("--tg-minus-sr", type=float, metavar="MM",
+                   help="lateral play TG - SR [mm] for the reference amplitude (default: from the pair's gauge and "
+                        "flange thicknesses; unknown for a Δr table, then 3 mm is assumed)")
+    g.add_argument("--reference-amplitude", type=float, metavar="MM", help="reference amplitude given directly [mm]")
+    g.add_argument("--e0", type=float, metavar="MM",
+                   help="half distance of the nominal contact points for Klingel [mm] (default: the pair's, 750)")
+    g.add_argument("--speed", type=float, metavar="KM/H", help="running speed for the Klingel frequency [km/h]")
+    g.add_argument("-o", "--output", metavar="OUT.csv", help="write amplitude_mm,tan_gamma_e as CSV (atomic)")
+    g.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    add_pair_arguments(p)
+    p.set_defaults(func=run)
+
+
+def _num(v):
+    """JSON-safe float (None for NaN/inf)."""
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def tg_minus_sr_of(setup) -> float:
+    """Lateral play ``TG − SR`` [mm] of a pair (``methods.md`` §1.4).
+
+    ``TG`` is the distance between the two gauge points of the placed rails (equal to the
+    nominal gauge when the rails are placed by gauge); ``SR = B + Sd_left + Sd_right``
+    with the flange thicknesses of :func:`wrprofile.measures.flange_thickness`.
+    """
+    from wrprofile.assembly import rail_placement
+    from wrprofile.measures import flange_thickness
+
+    tg = 0.0
+    for side in ("left", "right"):
+        pl = rail_placement(setup, side)
+        tg += pl.offset + pl.gauge_point_y
+    sr = setup.flange_back + flange_thickness(setup.wheel_left) + flange_thickness(setup.wheel_right)
+    return tg - sr
+
+
+def _largest_step(f) -> dict | None:
+    """The grid cell with the largest Δr change (where a tabulated jump is smeared)."""
+    step = np.abs(np.diff(f.delta_r))
+    if step.size == 0:
+        return None
+    i = int(np.argmax(step))
+    return {"y_from_mm": float(f.y[i]), "y_to_mm": float(f.y[i + 1]), "delta_r_change_mm": float(f.delta_r[i + 1] - f.delta_r[i])}
+
+
+def run(args) -> int:
+    explicit = args.amplitudes is not None
+    amps = parse_range(args.amplitudes, "--amplitudes") if explicit else default_amplitudes()
+    if amps[0] <= 0:
+        raise ConicityError(f"--amplitudes {args.amplitudes!r}: amplitudes must be positive [mm]")
+    r0 = args.r0 if args.r0 is not None else 460.0
+    notes = []
+    table = None
+    if args.delta_r:
+        clash = [f"--{o.replace('_', '-')}" for o in _PAIR_OPTIONS if getattr(args, o, None) is not None]
+        if clash:
+            raise ConicityError(f"--delta-r gives Δr directly; {', '.join(clash)} cannot be used with it")
+        f = read_delta_r(args.delta_r, case=args.case, amplitude=float(amps[-1]) if explicit else None)
+        if args.r0_left is not None or args.r0_right is not None:
+            r0 = 0.5 * ((args.r0_left or r0) + (args.r0_right or r0))
+        e0 = args.e0 if args.e0 is not None else 750.0
+        play = args.tg_minus_sr
+        source = {"delta_r_file": args.delta_r, "case": args.case}
+    else:
+        if args.case:
+            raise ConicityError("--case selects a case of a --delta-r table; it has no meaning for a wheel/rail pair")
+        table = table_from_args(args)
+        f = table.delta_r_function()
+        if explicit:
+            amax = max_supported_amplitude(f)
+            if amps[-1] > amax + 1e-9:
+                raise ConicityError(
+                    f"the shifts (--y from {table.y[0]:g} to {table.y[-1]:g} mm) support amplitudes up to "
+                    f"{amax:.3f} mm, but --amplitudes asks for {amps[-1]:g} mm; widen --y"
+                )
+        setup = table.setup
+        r0 = setup.r0
+        e0 = args.e0 if args.e0 is not None else setup.e0
+        play = args.tg_minus_sr
+        if play is None and args.reference_amplitude is None:
+            try:
+                play = tg_minus_sr_of(setup)
+            except WrProfileError as exc:
+                notes.append(f"TG - SR could not be measured ({exc}); 3 mm assumed")
+        source = {"setup": setup.describe(), "roll": "solved" if table.roll_used else "none"}
+    res = conicity_function(f, amps, method=args.method, tg_minus_sr=play,
+                            reference_amplitude_mm=args.reference_amplitude, r0=r0, e0=e0)
+    if args.output:
+        from wrprofile._atomic import atomic_write_text
+
+        lines = ["amplitude_mm,tan_gamma_e"]
+        lines += [f"{a:.10g},{'' if not np.isfinite(t) else format(t, '.10g')}" for a, t in zip(res.amplitude, res.tan_gamma_e)]
+        atomic_write_text(args.output, "\n".join(lines) + "\n")
+    s = summary(res, source=source, notes=notes, speed_kmh=args.speed, delta_r=f, table=table)
+    if args.output:
+        s["output"] = args.output
+    if args.json:
+        print(json.dumps(s, indent=1))
+        return 0
+    _print(s, res)
+    return 0
+
+
+def read_delta_r(path, *, case=None, amplitude=None):
+    """:func:`wrprofile.selftest.read_delta_r_csv` (the CLI's Δr table reader)."""
+    from wrprofile.selftest import read_delta_r_csv
+
+    return read_delta_r_csv(path, case=case, amplitude=amplitude)
+
+
+def summary(res, *, source: dict, notes=(), speed_kmh=None, delta_r=None, table=None) -> dict:
+    """Plain-value summary of a :class:`~wrprofile.conicity.ConicityResult`."""
+    from wrprofile.curving import klingel_wavelength
+
+    ref_l = None
+
+    if math.isfinite(res.tan_gamma_e_reference) and res.tan_gamma_e_reference > 0:
+        ref_l = float(klingel_wavelength(res.tan_gamma_e_reference, res.r0, res.e0))
+    out = {
+        **source,
+        "method": res.method,
+        "amplitudes_mm": [float(res.amplitude[0]), float(res.amplitude[-1])],
+        "n_amplitudes": int(res.amplitude.size),
+        "max_supported_amplitude_mm": _num(res.max_amplitude),
+        "reference_amplitude_mm": res.reference_amplitude,
+        "reference_amplitude_basis": res.reference_amplitude_basis,
+        "tan_gamma_e_at_reference": _num(res.tan_gamma_e_reference),
+        "nonlinearity_per_mm": {k: _num(v) for k, v in res.nonlinearity.items()},
+        "jumps_y_mm": [float(v) for v in res.jump_y],
+        "r0_mm": res.r0,
+        "e0_mm": res.e0,
+        "klingel_wavelength_at_reference_mm": ref_l,
+        "unconfirmed": list(res.unconfirmed),
+        "notes": list(notes),
+    }
+    if table is None and delta_r is not None:
+        out["largest_delta_r_step"] = _largest_step(delta_r)
+    if speed_kmh is not None:
+        if not (math.isfinite(speed_kmh) and speed_kmh >= 0):
+            raise ConicityError(f"--speed {speed_kmh!r}: give a speed >= 0 in km/h")
+        out["speed_kmh"] = speed_kmh
+        out["klingel_frequency_at_reference_hz"] = None if ref_l is None else speed_kmh * _KMH / ref_l
+    return out
+
+
+def _print(s: dict, res) -> None:
+    if "delta_r_file" in s:
+        src = s["delta_r_file"] + (f" (case {s['case']})" if s.get("case") else "")
+    else:
+        d = s["setup"]
+        src = (f"wheels {d['wheel_left']} / {d['wheel_right']} on rails {d['rail_left']} / {d['rail_right']}, "
+               f"inclination {d['inclination']}, rails placed {d['rail_placement']}, roll {s['roll']}")
+    print(f"equivalent conicity ({s['method']} method) of {src}")
+    amax = s["max_supported_amplitude_mm"]
+    print(f"amplitudes {s['amplitudes_mm'][0]:g} to {s['amplitudes_mm'][1]:g} mm ({s['n_amplitudes']} values); "
+          f"the Δr range supports up to {amax:.2f} mm" if amax is not None else "")
+    t = s["tan_gamma_e_at_reference"]
+    print(f"reference amplitude {s['reference_amplitude_mm']:g} mm ({s['reference_amplitude_basis']})")
+    print(f"tan γe at the reference amplitude: {t:.4f}" if t is not None else "tan γe at the reference amplitude: n/a")
+    if s["klingel_wavelength_at_reference_mm"] is not None:
+        line = f"Klingel wavelength there: {s['klingel_wavelength_at_reference_mm'] / 1000:.2f} m (r0 {s['r0_mm']:g} mm, e0 {s['e0_mm']:g} mm)"
+        if s.get("klingel_frequency_at_reference_hz") is not None:
+            line += f", {s['klingel_frequency_at_reference_hz']:.3f} Hz at {s['speed_kmh']:g} km/h"
+        print(line)
+    nl = s["nonlinearity_per_mm"]
+    fmt = lambda v: "n/a" if v is None else f"{v:+.4f} 1/mm"  # noqa: E731
+    print(f"nonlinearity parameter (slope of tan γe over 2..4 mm): two-point {fmt(nl['two-point'])}, "
+          f"regression {fmt(nl['regression'])}")
+    if s["jumps_y_mm"]:
+        print("Δr jumps at y = " + ", ".join(f"{v:+.4f}" for v in s["jumps_y_mm"]) + " mm")
+    else:
+        print("no explicit Δr jumps" + (" (a table smears a jump over one cell)" if "delta_r_file" in s else ""))
+    step = s.get("largest_delta_r_step")
+    if step:
+        print(f"largest Δr change in one cell: {step['delta_r_change_mm']:+.4f} mm between y = {step['y_from_mm']:g} "
+              f"and {step['y_to_mm']:g} mm")
+    for u in s["unconfirmed"]:
+        print(f"unconfirmed choice: {u}")
+    for n in s["notes"]:
+        print(f"note: {n}")
+    print(f"{'ŷ [mm]':>7} {'tan γe':>8} {'y_c [mm]':>9}")
+    a = res.amplitude
+    pick = np.isclose(np.round(a * 2) / 2, a, atol=1e-9)
+    for i in np.flatnonzero(pick):
+        tg = res.tan_gamma_e[i]
+        print(f"{a[i]:7.2f} {tg:8.4f} {round(float(res.y_centre[i]), 3) + 0.0:9.3f}" if np.isfinite(tg) else f"{a[i]:7.2f} {'n/a':>8} {'':>9}")
+    if "output" in s:
+        print(f"conicity function written to {s['output']}")
