@@ -1,0 +1,189 @@
+"""``wrprofile profile``: read one profile (file or standard name), report its conventions and measures.
+
+Prints what was detected and applied (format, units, kind, axis directions, point order,
+alignment — the provenance steps), the smoothing, the lateral range and the measures
+(wheels: Sh, Sd, qR, maximum flank angle; rails: head width, width 14 mm below the top,
+gauge point, highest point).  ``--json`` prints one JSON object.  ``--export OUT.csv``
+writes the canonical CSV (``# key: value`` header, ``y_mm,z_mm``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from wrprofile.convention import Y_DIRECTIONS, Z_DIRECTIONS
+
+__all__ = ["register", "run", "add_read_arguments", "read_options", "describe"]
+
+
+def add_read_arguments(parser: argparse.ArgumentParser, *, format_flags: tuple[str, ...] = ("--format",)) -> None:
+    """The reading options shared by ``profile`` and ``convert`` (``format_flags`` name the input-format option)."""
+    g = parser.add_argument_group("reading (detected from the file unless given; see docs/formats.md)")
+    g.add_argument("--kind", choices=("wheel", "rail"), help="the kind expected; another kind is an error")
+    g.add_argument("--side", choices=("right", "left"),
+                   help="where the profile is used (default: the file's Side, else right); selects the side of a "
+                        "VAMPIRE file")
+    g.add_argument(*format_flags, dest="read_format", choices=("csv", "miniprof", "simpack", "kpf", "vampire"),
+                   help="input format (default: by content and extension)")
+    g.add_argument("--units", choices=("mm", "m"), help="units of the file's numbers (default: declared, else mm)")
+    g.add_argument("--y-direction", choices=Y_DIRECTIONS,
+                   help="the file's +y points towards the field side or the track centre (default: detected)")
+    g.add_argument("--z-direction", choices=Z_DIRECTIONS,
+                   help="the file's +z points down or up (default: detected)")
+    g.add_argument("--no-align", action="store_true",
+                   help="keep the file's origin (no flange-back / tread / rail-top alignment)")
+    g.add_argument("--smoothing", type=float, metavar="LAM",
+                   help="smoothing-spline parameter (default: GCV for measured data, the file's approx.smooth = 0)")
+    g.add_argument("--part", type=int, metavar="N", help="part N of a multi-part .mpt file (default 1)")
+    g.add_argument("--drop-duplicates", action="store_true", help="drop repeated points instead of failing")
+    g.add_argument("--no-repair", action="store_true",
+                   help="fail on stitch seams (zig-zag points) instead of removing them")
+
+
+def read_options(args) -> dict:
+    """Keyword options of :func:`wrprofile.io.load_profile` from the parsed arguments."""
+    opts = {
+        "fmt": args.read_format,
+        "units": args.units,
+        "y_direction": args.y_direction,
+        "z_direction": args.z_direction,
+        "align": not args.no_align,
+        "smoothing": args.smoothing,
+        "part": args.part,
+        "drop_duplicates": args.drop_duplicates,
+        "repair": not args.no_repair,
+    }
+    return {k: v for k, v in opts.items() if v is not None and not (k in ("drop_duplicates",) and v is False)
+            and not (k in ("align", "repair") and v is True)}
+
+
+def load(args):
+    """The profile named by ``args.profile`` with the reading options."""
+    from wrprofile.io import load_profile
+
+    return load_profile(args.profile, kind=args.kind, side=args.side or "right", **read_options(args))
+
+
+def _num(v):
+    return None if v is None or not math.isfinite(v) else float(v)
+
+
+def describe(profile) -> dict:
+    """Plain-value description of a profile: identity, provenance, smoothing, range and measures."""
+    from wrprofile import measures
+    from wrprofile.errors import WrProfileError
+
+    prov = profile.provenance
+    lo, hi = profile.band
+    out = {
+        "name": profile.name,
+        "kind": profile.kind,
+        "side": profile.side,
+        "file": prov.file,
+        "format": prov.format or ("standard" if profile.analytic else None),
+        "source": prov.source,
+        "n_points": profile.n_points,
+        "y_range_mm": [float(profile.y.min()), float(profile.y.max())],
+        "z_range_mm": [float(profile.z.min()), float(profile.z.max())],
+        "running_band_mm": [lo, hi],
+        "smoothing": profile.smoothing_description,
+        "provenance_steps": list(prov.steps),
+    }
+    notes = []
+    if profile.kind == "wheel":
+        keys = ("flange_height_mm", "flange_thickness_mm", "qr_mm", "max_flange_angle_deg", "flange_back_y_mm",
+                "flange_back_reference")
+        try:
+            m = measures.wheel_measures(profile)
+        except WrProfileError as exc:
+            out.update({k: None for k in keys})
+            notes.append(f"wheel measures: {exc}")
+        else:
+            out.update({
+                "flange_height_mm": m.flange_height,
+                "flange_thickness_mm": m.flange_thickness,
+                "qr_mm": m.qr,
+                "max_flange_angle_deg": m.max_flange_angle_deg,
+                "flange_back_y_mm": m.flange_back_y,
+                "flange_back_reference": m.flange_back_reference,
+            })
+    else:
+        for key, fn in (
+            ("head_width_mm", lambda: measures.head_width(profile)),
+            ("head_width_14mm_mm", lambda: measures.head_width_at_depth(profile, 14.0)),
+            ("gauge_point_y_mm", lambda: float(measures.gauge_point(profile))),
+        ):
+            try:
+                out[key] = _num(fn())
+            except WrProfileError as exc:
+                out[key] = None
+                notes.append(f"{key[:-3].replace('_', ' ')}: {exc}")
+        if out["gauge_point_y_mm"] is None:
+            from wrprofile.convention import gauge_side_point
+
+            g = gauge_side_point(profile, 14.0)
+            if g is not None:
+                out["gauge_point_y_mm"] = g[0]
+                notes.append("gauge point y taken from the gauge side alone (wrprofile.convention.gauge_side_point; "
+                             "the field side does not reach 14 mm below the top)")
+        ty, tz = measures.highest_point(profile)
+        out["top_y_mm"], out["top_z_mm"] = ty, tz
+    out["measure_notes"] = notes
+    return out
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "profile",
+        help="read a profile file or standard name; report conventions, provenance and measures",
+        description="Read one wheel or rail profile (CSV, MiniProf .whl/.ban/.mpt, SIMPACK .prw/.prr, GENSYS "
+                    ".wheel/.rail, VAMPIRE .whe/.rai, or a standard name such as S1002 or 60E1), detect and convert "
+                    "its conventions to the canonical frame, align it, and report every step and its measures.",
+    )
+    p.add_argument("profile", metavar="FILE_OR_NAME", help="profile file or standard profile name")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--export", metavar="OUT.csv", help="write the canonical CSV (y_mm,z_mm with '# key: value' header)")
+    add_read_arguments(p)
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    profile = load(args)
+    d = describe(profile)
+    if args.export:
+        from wrprofile.io import write_profile
+
+        write_profile(profile, args.export, fmt="csv")
+        d["export"] = str(args.export)
+    if args.json:
+        print(json.dumps(d, indent=1))
+        return 0
+    print(f"{d['name']}: {d['kind']} ({d['side']}), {d['n_points']} points, format {d['format']}"
+          + (f", file {d['file']}" if d["file"] else ""))
+    if d["source"]:
+        print(f"source: {d['source']}")
+    print(f"y {d['y_range_mm'][0]:.3f} .. {d['y_range_mm'][1]:.3f} mm (running band {d['running_band_mm'][0]:.3f} .. "
+          f"{d['running_band_mm'][1]:.3f}), z {d['z_range_mm'][0]:.3f} .. {d['z_range_mm'][1]:.3f} mm")
+    print(f"curve: {d['smoothing']}")
+    print("steps:")
+    for s in d["provenance_steps"]:
+        print(f"  - {s}")
+    print("measures (recomputed from the points):")
+    if d["kind"] == "wheel":
+        rows = [("flange height Sh", "flange_height_mm", "mm"), ("flange thickness Sd", "flange_thickness_mm", "mm"),
+                ("flange slope qR", "qr_mm", "mm"), ("max flank angle", "max_flange_angle_deg", "deg")]
+        if d.get("flange_back_reference"):
+            print(f"  flange-back reference: {d['flange_back_reference']} (y = {d['flange_back_y_mm']:.3f} mm)")
+    else:
+        rows = [("head width (1:20 flank)", "head_width_mm", "mm"), ("width 14 mm below top", "head_width_14mm_mm", "mm"),
+                ("gauge point y", "gauge_point_y_mm", "mm"), ("highest point y", "top_y_mm", "mm")]
+    for label, key, unit in rows:
+        v = d.get(key)
+        print(f"  {label:24s} {'n/a' if v is None else f'{v:.3f} {unit}'}")
+    for n in d["measure_notes"]:
+        print(f"  note: {n}")
+    if args.export:
+        print(f"canonical CSV written to {args.export}")
+    return 0

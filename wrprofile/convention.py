@@ -1,0 +1,1040 @@
+"""Coordinate conventions of profile data: detection, resolution and alignment.
+
+A profile file may use any convention (``methods.md`` §1.1): ``z`` up or down, ``y``
+towards the field side or the track centre, metres or millimetres, an origin at the
+flange back, the gauge point or anywhere.  This module decides, from the evidence
+available, how to bring raw points ``(u, v)`` (the file's lateral and vertical columns,
+after the format's own processing) into the canonical frame, and it aligns a profile to
+the canonical origin.  Every decision returns a sentence for ``Provenance.steps``; nothing
+is changed without saying so.
+
+Evidence, strongest first (``docs/formats.md``, "Detection"):
+
+1. ``option`` — an explicit argument of the caller (``z_direction="up"``, ``kind="rail"``);
+2. ``shape`` — what the points show *conclusively*: a wheel's flange tip is its largest
+   ``z`` and lies near the flange-back end (CONTACT's check (i), ``profiles.md`` §5.7); a
+   rail's top (smallest ``z``) is interior with the side faces at larger ``z`` (check (ii));
+3. ``file`` — a declaration inside the file (CSV ``# convention:`` header, SIMPACK
+   ``type``, VAMPIRE ``WHEELPROFILE``);
+4. ``extension`` — what the file name says (``.whl`` wheel, ``.ban`` rail, ...; kind only);
+5. ``format`` — the documented convention of the format (MiniProf rails: ``Y`` up, gauge
+   face at ``+X``; GENSYS: ``Y`` towards the track centre ...).
+
+An option or a file declaration that *contradicts* conclusive shape evidence is an error
+(:class:`~wrprofile.errors.ConventionError` for directions,
+:class:`~wrprofile.errors.ProfileKindError` for the kind): the points and the statement
+about them disagree and only the user can say which is wrong.  A format convention that
+the shape contradicts is overruled by the shape, and the step says so (MiniProf files are
+often re-aligned in the MiniProf software).  With no evidence at all the direction cannot
+be resolved (``ConventionError``, naming the option that settles it).
+
+Limits: the lateral direction of a **rail** cannot be told from the shape (a rail head is
+nearly symmetric); it comes from an option, the file or the format convention.  A wheel
+without a flange (``circ_r100.prw``) gives no shape evidence either.
+
+Alignment (:func:`align_profile`):
+
+* wheel — the flange back (innermost point of the flange-back side, where the curve has a
+  vertical tangent) is moved to ``y = -70`` when it is in the data; otherwise the
+  lateral reference of the format is kept (MiniProf: ``X = 0`` at the flange back) and
+  the step says why.  Then ``z`` is shifted so that ``z(0) = 0`` on the smooth curve (the
+  tread reference at the taping line).
+* rail — ``z`` is shifted so that the highest point of the smooth curve is at ``z = 0``.
+  Laterally, when both sides of the head reach ``h = 14 mm`` below the top, the
+  centre of the head at that depth (midpoint between the gauge point and the field-side
+  point, ``gauge_point + head_width_14mm / 2``) is put at ``y = 0``; when only the gauge
+  side reaches it, the gauge point is put at its nominal 60E1 position
+  ``y = -35.9813 mm`` (EN 13674-1 upright, ``profiles.md`` §3.3); otherwise the lateral
+  origin is kept.  This is a documented choice: for an inclined rail the centre of the
+  14 mm chord is not the rail's centre line, and rail placement in a track uses the
+  gauge point anyway (``methods.md`` §1.3).  Read with ``align=False`` to keep a file's
+  own origin (e.g. the EN 15302 benchmark rail placed by its origin).
+
+Shape tests work on the raw points; alignment works on the smooth curve of the
+:class:`~wrprofile.profile.Profile` (``Profile.curve``), so noisy data are aligned on the
+same curve every later computation uses.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Literal, Mapping, Sequence
+
+import numpy as np
+
+from wrprofile.errors import ConventionError, ProfileError, ProfileKindError, UnitError
+from wrprofile.profile import KINDS, MIN_POINTS, REPEAT_TOL, SIZE_RANGE_MM, ZIGZAG_ANGLE_DEG, Profile
+
+__all__ = [
+    "Y_DIRECTIONS",
+    "Z_DIRECTIONS",
+    "UNIT_NAMES",
+    "HINT_SOURCES",
+    "Hint",
+    "FlangeShape",
+    "HeadShape",
+    "ShapeEvidence",
+    "Orientation",
+    "FlangeBack",
+    "check_direction",
+    "check_units",
+    "check_kind",
+    "check_raw_points",
+    "drop_repeated",
+    "repair_stitches",
+    "MAX_STITCH_SEAMS",
+    "resolve_units",
+    "find_flange",
+    "find_head",
+    "shape_evidence",
+    "orient",
+    "flange_back",
+    "gauge_side_point",
+    "align_wheel",
+    "align_rail",
+    "align_profile",
+    "FLANGE_BACK_Y",
+    "NOMINAL_GAUGE_POINT_Y",
+    "GAUGE_DEPTH",
+]
+
+YDirection = Literal["field", "track"]
+ZDirection = Literal["down", "up"]
+Units = Literal["mm", "m"]
+HintSource = Literal["option", "file", "extension", "format"]
+
+#: Directions of the file's lateral axis: towards the field side (canonical) or the track centre.
+Y_DIRECTIONS: tuple[str, ...] = ("field", "track")
+#: Directions of the file's vertical axis: down (canonical: towards a larger wheel radius,
+#: into the rail) or up.
+Z_DIRECTIONS: tuple[str, ...] = ("down", "up")
+#: Length units a file may be in.
+UNIT_NAMES: tuple[str, ...] = ("mm", "m")
+#: Where a hint comes from (see the module docstring for the precedence).
+HINT_SOURCES: tuple[str, ...] = ("option", "file", "extension", "format")
+
+#: Flange back of the canonical wheel frame [mm] (taping line 70 mm from the flange back,
+#: EN 13715; ``methods.md`` §1.1).
+FLANGE_BACK_Y = -70.0
+#: Nominal gauge point of an upright 60E1 (EN 13674-1), 14 mm below the top [mm]
+#: (``profiles.md`` §3.3); used to place a rail laterally when only its gauge side is measured.
+NOMINAL_GAUGE_POINT_Y = -35.9813
+#: Gauge measuring depth below the rail top [mm] (EN 13848-1; ``methods.md`` §1.3).
+GAUGE_DEPTH = 14.0
+
+# --- shape-test thresholds [mm]; chosen from the ranges of real wheels and rails, see docs/formats.md
+#: Largest lateral distance from the flange-side end of the data to the flange tip.
+FLANGE_MAX_OFFSET = 45.0
+#: Smallest lateral extent of the data from the flange tip towards the field side.
+TREAD_MIN_LENGTH = 50.0
+#: Lateral distance from the tip beyond which every point must be well below the tip.
+TREAD_CHECK_DISTANCE = 40.0
+#: Smallest height of the flange tip above every point further than TREAD_CHECK_DISTANCE.
+FLANGE_MIN_HEIGHT = 10.0
+#: Depth below the flange tip at which the flange width is measured, and its least width.
+FLANGE_WIDTH_DEPTH = 5.0
+FLANGE_MIN_WIDTH = 5.0
+#: Least drop from the flange tip on the flange-back side (the tip is interior).
+FLANGE_BACK_MIN_DROP = 2.0
+#: Least lateral extent of the data on each side of a rail top.
+HEAD_MIN_EXTENT = 3.0
+#: Least depth of the deeper side of a rail head below its top, and least drop of the other side.
+HEAD_MIN_DEPTH = 10.0
+HEAD_MIN_SIDE_DROP = 0.5
+#: Most seams :func:`repair_stitches` repairs, and most overlapping points per seam.
+MAX_STITCH_SEAMS = 2
+MAX_STITCH_OVERLAP = 10
+#: Shifts smaller than this are not applied (the profile is already aligned) [mm].
+ALIGN_TOL = 1e-9
+#: Arc-length step of the dense curve samples used for alignment [mm].
+_DS = 0.01
+
+
+# ============================================================================ hints and checks
+@dataclass(frozen=True)
+class Hint:
+    """One piece of evidence about a convention.
+
+    Parameters
+    ----------
+    value : str
+        ``"wheel"``/``"rail"`` (kind), ``"field"``/``"track"`` (direction of the file's
+        lateral axis), ``"down"``/``"up"`` (direction of the file's vertical axis),
+        ``"mm"``/``"m"`` (units).
+    source : {"option", "file", "extension", "format"}
+        Where it comes from; decides the precedence.
+    reason : str
+        Human-readable origin for the provenance ("SIMPACK header type = 1").
+    """
+
+    value: str
+    source: HintSource
+    reason: str
+
+    def __post_init__(self):
+        if self.source not in HINT_SOURCES:
+            raise ValueError(f"hint source must be one of {HINT_SOURCES}, got {self.source!r}")
+
+
+def check_direction(value: str | None, axis: Literal["y", "z"]) -> str | None:
+    """Validate a direction option; ``None`` passes through.
+
+    Raises
+    ------
+    ConventionError
+        Unknown value; the message lists the valid ones.
+    """
+    if value is None:
+        return None
+    valid = Y_DIRECTIONS if axis == "y" else Z_DIRECTIONS
+    v = str(value).strip().lower()
+    if v not in valid:
+        what = "towards the field side or the track centre" if axis == "y" else "downwards or upwards"
+        raise ConventionError(
+            f"{axis}_direction must be one of {', '.join(valid)} (the file's +{axis} points {what}), got {value!r}"
+        )
+    return v
+
+
+def check_units(value: str | None) -> str | None:
+    """Validate a units option (``"mm"``, ``"m"``); ``None`` passes through (``UnitError`` otherwise)."""
+    if value is None:
+        return None
+    v = str(value).strip().lower()
+    if v not in UNIT_NAMES:
+        raise UnitError(f"units must be one of {', '.join(UNIT_NAMES)}, got {value!r}")
+    return v
+
+
+def check_kind(value: str | None) -> str | None:
+    """Validate a kind option (``"wheel"``, ``"rail"``); ``None`` passes through (``ProfileError`` otherwise)."""
+    if value is None:
+        return None
+    v = str(value).strip().lower()
+    if v not in KINDS:
+        raise ProfileError(f"kind must be one of {', '.join(KINDS)}, got {value!r}")
+    return v
+
+
+def check_raw_points(u: np.ndarray, v: np.ndarray, label: str) -> None:
+    """The checks that must hold before any convention can be detected.
+
+    Finite values and at least ``MIN_POINTS`` points (the same rules and messages as
+    :class:`~wrprofile.profile.Profile`, raised early so that detection never sees NaN).
+
+    Raises
+    ------
+    ProfileError
+    """
+    bad = ~(np.isfinite(u) & np.isfinite(v))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ProfileError(
+            f"{label}: point {i} is not finite (u={u[i]}, v={v[i]}); {int(bad.sum())} non-finite point(s) - "
+            "remove or mask them in the file"
+        )
+    if u.size < MIN_POINTS:
+        raise ProfileError(f"{label}: {u.size} point(s), at least {MIN_POINTS} are needed for a profile curve")
+
+
+def drop_repeated(u, v, axes: tuple[str, str] = ("y", "z")) -> tuple[np.ndarray, np.ndarray, str | None]:
+    """Drop points closer than ``REPEAT_TOL`` (1e-6 mm) to the previous one; return the step (or None)."""
+    u = np.asarray(u, float)
+    v = np.asarray(v, float)
+    d = np.hypot(np.diff(u), np.diff(v))
+    keep = np.concatenate(([True], d >= REPEAT_TOL))
+    if keep.all():
+        return u, v, None
+    idx = np.flatnonzero(~keep)
+    where = ", ".join(f"{i + 1}" for i in idx[:5]) + (" ..." if idx.size > 5 else "")
+    return u[keep], v[keep], (f"{idx.size} repeated point(s) dropped (closer than {REPEAT_TOL:g} mm to the previous "
+                              f"one; data rows {where})")
+
+
+def _turn_angles(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Turning angle [deg] at every interior point (0 where a segment has zero length)."""
+    du, dv = np.diff(u), np.diff(v)
+    d = np.hypot(du, dv)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tu, tv = du / d, dv / d
+        c = tu[:-1] * tu[1:] + tv[:-1] * tv[1:]
+    ang = np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
+    return np.where(np.isfinite(ang), ang, 0.0)
+
+
+def repair_stitches(
+    u, v, *, max_seams: int = MAX_STITCH_SEAMS, axes: tuple[str, str] = ("y", "z"), label: str = ""
+) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Repair isolated seams where the point list turns back on itself.
+
+    A MiniProf measurement stitched from two passes can step back at the seam
+    (``avg_HR.BAN``: X 29.27 -> 29.26; ``Car7216_0001r.whl`` at the flange tip: X 15.571
+    -> 15.895 -> 15.298 -> 15.696 -> 16.097, the second pass overlapping the first).  The
+    curve then turns by more than ``ZIGZAG_ANGLE_DEG`` (150°) at a point ``k`` — the
+    zig-zag that :class:`~wrprofile.profile.Profile` rejects (CONTACT's check (v),
+    ``profiles.md`` §5.7).  With ``t`` the direction of travel into ``k``:
+
+    * if the next point lies ahead of the previous one along ``t``, point ``k`` is a spike
+      and is removed;
+    * otherwise the points after ``k`` that lie behind it along ``t`` are the overlap of
+      the second pass and are removed (at most ``MAX_STITCH_OVERLAP`` = 10 points).
+
+    Up to ``max_seams`` seams are repaired, each reported with the rows removed.
+
+    Raises
+    ------
+    ProfileError
+        More seams, or a longer overlap: the list is unsorted or badly stitched.
+    """
+    u = np.asarray(u, float)
+    v = np.asarray(v, float)
+    rows = np.arange(u.size)
+    steps: list[str] = []
+    ua, va = axes
+
+    def fail(why):
+        raise ProfileError(
+            f"{label}: the point list turns back on itself {why}; a stitched or unsorted point list - sort or clean "
+            f"the data (up to {max_seams} isolated seams with at most {MAX_STITCH_OVERLAP} overlapping points are "
+            "repaired)"
+        )
+
+    for _ in range(max_seams + 1):
+        ang = _turn_angles(u, v)
+        bad = np.flatnonzero(ang > ZIGZAG_ANGLE_DEG)
+        if bad.size == 0:
+            return u, v, steps
+        if len(steps) >= max_seams:
+            fail(f"at {bad.size} more place(s) after repairing {max_seams} seam(s)")
+        k = int(bad[0]) + 1
+        t = np.array([u[k] - u[k - 1], v[k] - v[k - 1]])
+        t /= np.hypot(*t)
+        ahead = lambda j, ref: (u[j] - u[ref]) * t[0] + (v[j] - v[ref]) * t[1]  # noqa: E731
+        if k + 1 < u.size and ahead(k + 1, k - 1) > 0:
+            drop = [k]
+            what = "a spike"
+        else:
+            j = k + 1
+            while j < u.size and ahead(j, k) <= 0:
+                j += 1
+            drop = list(range(k + 1, j))
+            what = f"the overlap of the next pass behind row {rows[k] + 1} ({ua}={u[k]:.4f}, {va}={v[k]:.4f})"
+            if len(drop) > MAX_STITCH_OVERLAP or j >= u.size:
+                fail(f"at data row {rows[k] + 1} and the list does not come forward again within "
+                     f"{MAX_STITCH_OVERLAP} points")
+        listed = ", ".join(f"{rows[i] + 1} ({ua}={u[i]:.4f}, {va}={v[i]:.4f})" for i in drop)
+        steps.append(
+            f"stitch repair: the point list turns back by {ang[k - 1]:.1f}° at data row {rows[k] + 1} (more than "
+            f"{ZIGZAG_ANGLE_DEG:g}°, a seam between measurement passes); removed {what}: row(s) {listed}"
+        )
+        u, v, rows = np.delete(u, drop), np.delete(v, drop), np.delete(rows, drop)
+    fail("repeatedly")  # pragma: no cover - the loop returns or fails above
+
+
+# ============================================================================ units
+def resolve_units(u, v, *, option: str | None = None, declared: Hint | None = None, label: str = "") -> tuple[float, str]:
+    """Scale factor to millimetres and the step describing the decision.
+
+    CONTACT's size check (``profiles.md`` §5.7 (iv)): a profile spans 5-500 mm.  Units
+    given by the caller (``option``) or declared by the file are applied and checked;
+    undeclared data that fit 5-500 mm are millimetres.  Undeclared data that would fit
+    only in metres are **not** converted silently: ``UnitError`` asks for the units.
+
+    Parameters
+    ----------
+    u, v : array_like
+        Raw coordinates in the file's units.
+    option : {"mm", "m"} or None
+        Units given by the caller.
+    declared : Hint or None
+        Units declared by the file or its format (``value`` ``"mm"`` or ``"m"``, or a
+        numeric factor to millimetres as a string, e.g. SIMPACK ``units.len.f``).
+
+    Returns
+    -------
+    factor : float
+        Multiply the raw values by this to get millimetres.
+    step : str
+
+    Raises
+    ------
+    UnitError
+    """
+    u = np.asarray(u, float)
+    v = np.asarray(v, float)
+    size = float(max(np.ptp(u), np.ptp(v)))
+    lo, hi = SIZE_RANGE_MM
+    option = check_units(option)
+    if option is not None:
+        factor, why = (1000.0 if option == "m" else 1.0), f"units given as {option}"
+    elif declared is not None:
+        factor, why = _factor_of(declared.value), f"units {declared.value} ({declared.reason})"
+    else:
+        factor, why = None, None
+    if factor is not None:
+        mm = size * factor
+        if not (lo <= mm <= hi):
+            raise UnitError(
+                f"{label}: with {why} the profile spans {mm:.6g} mm, outside the {lo:g}-{hi:g} mm of a real profile; "
+                "check the units (CLI --units mm|m)"
+            )
+        scaled = "" if factor == 1.0 else f", values multiplied by {factor:g}"
+        return factor, f"{why}{scaled}; the profile spans {mm:.4g} mm (within {lo:g}-{hi:g} mm)"
+    if lo <= size <= hi:
+        return 1.0, f"units: millimetres (not declared; the points span {size:.4g}, within the {lo:g}-{hi:g} mm of a profile)"
+    if lo / 1000.0 <= size <= hi / 1000.0:
+        raise UnitError(
+            f"{label}: the points span {size:.6g}, which is {size * 1000:.4g} mm if they are metres; "
+            f"a profile spans {lo:g}-{hi:g} mm. The file does not declare its units: if they are metres, "
+            "say so (units='m', CLI --units m, or '# units: m' in a CSV header)"
+        )
+    raise UnitError(
+        f"{label}: the points span {size:.6g}, outside the {lo:g}-{hi:g} mm of a real profile "
+        "(and not metres either); check the units of the data"
+    )
+
+
+def _factor_of(value: str) -> float:
+    v = value.strip().lower()
+    if v == "mm":
+        return 1.0
+    if v == "m":
+        return 1000.0
+    try:
+        f = float(v)
+    except ValueError:
+        raise UnitError(f"unknown units {value!r}; expected mm or m") from None
+    if not (math.isfinite(f) and f > 0):
+        raise UnitError(f"unit factor {value!r} must be a positive number")
+    return f
+
+
+# ============================================================================ shape tests
+@dataclass(frozen=True)
+class FlangeShape:
+    """A flange found in points ``(y, z)`` with ``z`` down (tip = largest ``z``).
+
+    Attributes: ``tip_index``, ``tip_y``, ``tip_z`` [mm]; ``end`` = -1 when the flange is
+    at the low-``y`` end of the data, +1 at the high end; ``height`` (tip above the highest
+    point further than 40 mm towards the tread) and ``width`` (lateral width 5 mm below the
+    tip) [mm].
+    """
+
+    tip_index: int
+    tip_y: float
+    tip_z: float
+    end: int
+    height: float
+    width: float
+
+
+@dataclass(frozen=True)
+class HeadShape:
+    """A rail head found in points ``(y, z)`` with ``z`` down (top = smallest ``z``).
+
+    Attributes: ``top_index``, ``top_y``, ``top_z`` [mm]; ``depth_low``/``depth_high``:
+    how far the data run below the top on the low-/high-``y`` side [mm].
+    """
+
+    top_index: int
+    top_y: float
+    top_z: float
+    depth_low: float
+    depth_high: float
+
+
+def find_flange(y, z) -> FlangeShape | None:
+    """Look for a wheel flange in ``(y, z)`` read with ``z`` downwards.
+
+    The largest ``z`` is a flange tip when (thresholds are module constants):
+
+    * it lies within ``FLANGE_MAX_OFFSET`` (45 mm) of one end of the data and the data run
+      at least ``TREAD_MIN_LENGTH`` (50 mm) towards the other end (flange near the flange
+      back, tread beyond — CONTACT's check (i), ``profiles.md`` §5.7);
+    * every point further than 40 mm from it towards the tread is at least
+      ``FLANGE_MIN_HEIGHT`` (10 mm) lower;
+    * the flange is at least ``FLANGE_MIN_WIDTH`` (5 mm) wide 5 mm below the tip (this
+      rejects the bottom of a vertical side face, the extreme of an upside-down wheel);
+    * the data fall at least 2 mm on the flange-back side (the tip is interior).
+
+    Returns
+    -------
+    FlangeShape or None
+    """
+    y = np.asarray(y, float)
+    z = np.asarray(z, float)
+    i = int(np.argmax(z))
+    yt, zt = float(y[i]), float(z[i])
+    if i == 0 or i == z.size - 1:
+        return None
+    low, high = yt - float(y.min()), float(y.max()) - yt
+    end = -1 if low <= high else 1
+    short, long_ = (low, high) if end < 0 else (high, low)
+    if short > FLANGE_MAX_OFFSET or long_ < TREAD_MIN_LENGTH:
+        return None
+    towards_tread = (y - yt) * (-end)  # lateral distance from the tip, positive towards the tread
+    far = towards_tread > TREAD_CHECK_DISTANCE
+    if not far.any():
+        return None
+    height = zt - float(z[far].max())
+    if height < FLANGE_MIN_HEIGHT:
+        return None
+    back = towards_tread < 0
+    if not back.any() or zt - float(z[back].min()) < FLANGE_BACK_MIN_DROP:
+        return None
+    # contiguous run of points around the tip within FLANGE_WIDTH_DEPTH of it
+    high_enough = z >= zt - FLANGE_WIDTH_DEPTH
+    a = i
+    while a > 0 and high_enough[a - 1]:
+        a -= 1
+    b = i
+    while b < z.size - 1 and high_enough[b + 1]:
+        b += 1
+    width = float(np.ptp(y[a : b + 1]))
+    if width < FLANGE_MIN_WIDTH:
+        return None
+    return FlangeShape(i, yt, zt, end, height, width)
+
+
+def find_head(y, z) -> HeadShape | None:
+    """Look for a rail head in ``(y, z)`` read with ``z`` downwards.
+
+    The smallest ``z`` is a rail top (CONTACT's check (ii), ``profiles.md`` §5.7) when it is
+    interior in point order, the data extend at least ``HEAD_MIN_EXTENT`` (3 mm) laterally
+    on both sides of it (in position and along the point list), run at least
+    ``HEAD_MIN_DEPTH`` (10 mm) below it on one side and at least 0.5 mm on the other
+    (MiniProf rail measurements often stop just below the top on the field side).
+
+    A flangeless wheel read upside down passes this test too, so a head is weak evidence
+    of a rail; it is conclusive evidence of the vertical direction of a profile known to
+    be a rail.
+
+    Returns
+    -------
+    HeadShape or None
+    """
+    y = np.asarray(y, float)
+    z = np.asarray(z, float)
+    i = int(np.argmin(z))
+    yt, zt = float(y[i]), float(z[i])
+    if i == 0 or i == z.size - 1:
+        return None
+    if yt - y.min() < HEAD_MIN_EXTENT or y.max() - yt < HEAD_MIN_EXTENT:
+        return None
+    # the two sides in point order (a folding end such as a CAD outline is not a side of the head)
+    before, after = z[:i], z[i + 1 :]
+    d_a = float(before.max()) - zt
+    d_b = float(after.max()) - zt
+    if max(d_a, d_b) < HEAD_MIN_DEPTH or min(d_a, d_b) < HEAD_MIN_SIDE_DROP:
+        return None
+    if np.ptp(y[: i + 1]) < HEAD_MIN_EXTENT or np.ptp(y[i:]) < HEAD_MIN_EXTENT:
+        return None
+    first_low = y[0] < y[-1]
+    d_lo, d_hi = (d_a, d_b) if first_low else (d_b, d_a)
+    return HeadShape(i, yt, zt, d_lo, d_hi)
+
+
+@dataclass(frozen=True)
+class ShapeEvidence:
+    """What the raw points show, for both readings of the vertical axis.
+
+    ``flange[s]`` / ``head[s]`` hold the result of :func:`find_flange` / :func:`find_head`
+    on ``(u, s * v)`` for ``s = +1`` (the file's vertical axis read as downwards) and
+    ``s = -1`` (read as upwards).
+    """
+
+    flange: dict
+    head: dict
+    axes: tuple[str, str]
+
+    @property
+    def wheel_sign(self) -> int | None:
+        """The one reading of ``v`` in which a flange is found (+1: ``v`` down), else None."""
+        found = [s for s, f in self.flange.items() if f is not None]
+        return found[0] if len(found) == 1 else None
+
+    @property
+    def rail_sign(self) -> int | None:
+        """The one reading of ``v`` in which a rail head is found (+1: ``v`` down), else None."""
+        found = [s for s, h in self.head.items() if h is not None]
+        return found[0] if len(found) == 1 else None
+
+    def flange_text(self, s: int) -> str:
+        f = self.flange[s]
+        ua, va = self.axes
+        return (
+            f"a flange: tip at {ua}={f.tip_y * 1:.2f}, {va}={f.tip_z * s:.2f}, {f.height:.1f} mm above the tread "
+            f"and {f.width:.1f} mm wide 5 mm below the tip, at the {'low' if f.end < 0 else 'high'}-{ua} end"
+        )
+
+    def head_text(self, s: int) -> str:
+        h = self.head[s]
+        ua, va = self.axes
+        return (
+            f"a rail head: top at {ua}={h.top_y:.2f}, {va}={h.top_z * s:.2f}, interior, with the sides running "
+            f"{h.depth_low:.1f} and {h.depth_high:.1f} mm below it"
+        )
+
+
+def shape_evidence(u, v, axes: tuple[str, str] = ("y", "z")) -> ShapeEvidence:
+    """Run :func:`find_flange` and :func:`find_head` on both readings of the vertical axis."""
+    u = np.asarray(u, float)
+    v = np.asarray(v, float)
+    return ShapeEvidence(
+        flange={s: find_flange(u, s * v) for s in (1, -1)},
+        head={s: find_head(u, s * v) for s in (1, -1)},
+        axes=tuple(axes),
+    )
+
+
+# ============================================================================ orientation
+@dataclass(frozen=True)
+class Orientation:
+    """How raw points map to the canonical frame: ``y = y_sign * u``, ``z = z_sign * v``.
+
+    ``kind_source`` says how the kind was decided: ``"option"``, ``"file"``,
+    ``"shape"`` (a flange: conclusive), ``"extension"`` or ``"shape-weak"`` (a rail-like
+    head and no flange; a flangeless wheel looks the same).
+    """
+
+    kind: str
+    kind_source: str
+    kind_reason: str
+    y_sign: int
+    z_sign: int
+    steps: tuple[str, ...]
+
+
+def _pick(hints: Sequence[Hint], source: str) -> Hint | None:
+    for h in hints:
+        if h.source == source:
+            return h
+    return None
+
+
+def _resolve_kind(ev: ShapeEvidence, hints: Sequence[Hint], label: str) -> tuple[str, str, str, str]:
+    opt, fil, ext = _pick(hints, "option"), _pick(hints, "file"), _pick(hints, "extension")
+    ws = ev.wheel_sign
+    shape_kind = "wheel" if ws is not None else None
+    shape_reason = f"its shape has {ev.flange_text(ws)}" if ws is not None else None
+    weak = None
+    if ws is None and any(h is not None for h in ev.head.values()):
+        s = ev.rail_sign if ev.rail_sign is not None else next(k for k, h in ev.head.items() if h is not None)
+        weak = f"no flange in either vertical reading, and {ev.head_text(s)}"
+    for h in (opt, fil):
+        if h is not None and shape_kind is not None and h.value != shape_kind:
+            raise ProfileKindError(
+                f"{label}: {h.reason} says {h.value}, but it looks like a {shape_kind} because {shape_reason}; "
+                + ("drop the kind option" if h.source == "option" else "the file contradicts itself - check it")
+            )
+    if opt is not None:
+        if fil is not None and fil.value != opt.value:
+            raise ProfileKindError(
+                f"{label}: a {fil.value} given where a {opt.value} is expected: {fil.reason} says {fil.value}"
+            )
+        agree = f"; the shape agrees ({shape_reason})" if shape_kind else ""
+        if ext is not None and ext.value != opt.value:
+            agree += f"; overrides {ext.reason}, which says {ext.value}"
+        return opt.value, "option", f"{opt.reason} says {opt.value}", f"kind: {opt.value} ({opt.reason}{agree})"
+    if fil is not None:
+        agree = f"; the shape agrees ({shape_reason})" if shape_kind else ""
+        return fil.value, "file", f"{fil.reason} says {fil.value}", f"kind: {fil.value} ({fil.reason}{agree})"
+    if shape_kind is not None:
+        note = ""
+        if ext is not None and ext.value != shape_kind:
+            note = f"; overrules {ext.reason}, which says {ext.value}"
+        elif ext is not None:
+            note = f"; {ext.reason} agrees"
+        return shape_kind, "shape", shape_reason, f"kind: {shape_kind} ({shape_reason}{note})"
+    if ext is not None:
+        if weak is not None and ext.value == "rail":
+            return ext.value, "extension", f"{ext.reason} says rail and its shape has {weak}", (
+                f"kind: rail ({ext.reason}; the shape agrees: {weak})")
+        return ext.value, "extension", f"{ext.reason} says {ext.value}", (
+            f"kind: {ext.value} ({ext.reason}; the shape cannot tell)")
+    if weak is not None:
+        return "rail", "shape-weak", f"its shape has {weak}", (
+            f"kind: rail ({weak}; a flangeless wheel read upside down looks the same: pass kind='wheel' if it is one)"
+        )
+    raise ProfileKindError(
+        f"{label}: cannot tell whether this is a wheel or a rail: the file does not say and the points show neither "
+        "a flange nor a rail head in either vertical direction; pass kind='wheel' or 'rail' (CLI --kind)"
+    )
+
+
+def _resolve_axis(
+    axis: str,
+    hints: Sequence[Hint],
+    shape: tuple[str, str] | None,
+    label: str,
+    axis_name: str,
+) -> tuple[str, str]:
+    """Pick the direction of one axis; return (value, step)."""
+    opt, fil, fmt = _pick(hints, "option"), _pick(hints, "file"), _pick(hints, "format")
+    what = "+" + axis_name
+    bad_word = "mirrored" if axis == "y" else "upside down"
+    fix = "--y-direction" if axis == "y" else "--z-direction"
+    if opt is not None:
+        if shape is not None and shape[0] != opt.value:
+            raise ConventionError(
+                f"{label}: {opt.reason} ({what} {_dir_words(axis, opt.value)}) contradicts the points: {shape[1]}, "
+                f"so {what} points {_dir_words(axis, shape[0])}; with the option the profile would be {bad_word}. "
+                f"Drop {fix} to let the shape decide"
+            )
+        agree = f"; the shape agrees: {shape[1]}" if shape else ""
+        return opt.value, f"{what} points {_dir_words(axis, opt.value)} ({opt.reason}{agree})"
+    if shape is not None:
+        if fil is not None and fil.value != shape[0]:
+            raise ConventionError(
+                f"{label}: {fil.reason} says {what} points {_dir_words(axis, fil.value)}, but {shape[1]}, so "
+                f"{what} points {_dir_words(axis, shape[0])}: the profile is {bad_word} with respect to its own "
+                f"declaration. Correct the file, or override with {fix} {shape[0]}"
+            )
+        note = ""
+        if fmt is not None and fmt.value != shape[0]:
+            note = f"; contrary to {fmt.reason}, which the shape overrules"
+        elif fmt is not None:
+            note = f"; as {fmt.reason}"
+        elif fil is not None:
+            note = f"; as {fil.reason} says"
+        return shape[0], f"{what} points {_dir_words(axis, shape[0])} (from the shape: {shape[1]}{note})"
+    for h in (fil, fmt):
+        if h is not None:
+            return h.value, f"{what} points {_dir_words(axis, h.value)} ({h.reason}; the shape cannot tell)"
+    raise ConventionError(
+        f"{label}: the direction of {what} cannot be resolved: the file does not declare it and the shape cannot "
+        f"tell; pass {axis}_direction (CLI {fix} {'|'.join(Y_DIRECTIONS if axis == 'y' else Z_DIRECTIONS)})"
+    )
+
+
+def _dir_words(axis: str, value: str) -> str:
+    if axis == "y":
+        return "towards the field side" if value == "field" else "towards the track centre"
+    return "downwards" if value == "down" else "upwards"
+
+
+def orient(
+    u,
+    v,
+    *,
+    kind: Sequence[Hint] = (),
+    y: Sequence[Hint] | Mapping[str, Sequence[Hint]] = (),
+    z: Sequence[Hint] | Mapping[str, Sequence[Hint]] = (),
+    axes: tuple[str, str] = ("y", "z"),
+    label: str = "",
+) -> Orientation:
+    """Decide the kind and the axis directions of raw points.
+
+    Parameters
+    ----------
+    u, v : array_like
+        Raw lateral and vertical coordinates [mm] (units already resolved).
+    kind, y, z : sequence of Hint
+        Evidence about the kind and the directions of ``u`` (``"field"``/``"track"``) and
+        ``v`` (``"down"``/``"up"``) from options, the file and its format.  ``y`` and ``z``
+        may map each kind to its hints (a format's convention depends on the kind); the
+        entry of the resolved kind is used.
+    axes : (str, str)
+        Names of the file's axes, for the messages (``("X", "Y")`` for MiniProf).
+    label : str
+        File name for messages.
+
+    Returns
+    -------
+    Orientation
+
+    Raises
+    ------
+    ProfileKindError
+        The kind cannot be decided, or an option/declaration contradicts the shape.
+    ConventionError
+        A direction cannot be resolved, or an option/declaration contradicts the shape.
+    """
+    u = np.asarray(u, float)
+    v = np.asarray(v, float)
+    ev = shape_evidence(u, v, axes)
+    k, ksrc, kreason, kstep = _resolve_kind(ev, kind, label)
+    if isinstance(y, Mapping):
+        y = y.get(k, ())
+    if isinstance(z, Mapping):
+        z = z.get(k, ())
+    ua, va = axes
+    z_shape = y_shape = None
+    if k == "wheel":
+        ws = ev.wheel_sign
+        if ws is not None:
+            text = ev.flange_text(ws)
+            z_shape = ("down" if ws > 0 else "up", f"the flange tip is the largest z only with z = {'+' if ws > 0 else '-'}{va}; {text}")
+            f = ev.flange[ws]
+            y_shape = (
+                "field" if f.end < 0 else "track",
+                f"the flange is at the {'low' if f.end < 0 else 'high'}-{ua} end and must be at negative y",
+            )
+    else:
+        rs = ev.rail_sign
+        if rs is not None:
+            z_shape = ("down" if rs > 0 else "up", f"the head top is interior only with z = {'+' if rs > 0 else '-'}{va}; {ev.head_text(rs)}")
+    zv, zstep = _resolve_axis("z", z, z_shape, label, va)
+    yv, ystep = _resolve_axis("y", y, y_shape, label, ua)
+    if k == "rail" and y_shape is None:
+        ystep += " - the lateral direction of a rail cannot be told from its (nearly symmetric) head"
+    y_sign = 1 if yv == "field" else -1
+    z_sign = 1 if zv == "down" else -1
+    steps = (
+        kstep,
+        f"vertical: {zstep}; z = {'+' if z_sign > 0 else '-'}{va}",
+        f"lateral: {ystep}; y = {'+' if y_sign > 0 else '-'}{ua}",
+    )
+    return Orientation(k, ksrc, kreason, y_sign, z_sign, steps)
+
+
+# ============================================================================ alignment
+@dataclass(frozen=True)
+class FlangeBack:
+    """The flange back of a wheel profile: innermost point of the flange-back side.
+
+    ``present`` is True when the data reach the flange back (a vertical tangent there);
+    ``y``, ``z`` are the innermost point of the smooth curve either way [mm]; ``reason``
+    explains the decision.
+    """
+
+    y: float
+    z: float
+    present: bool
+    reason: str
+
+
+def _dense(profile: Profile):
+    total = profile.arc_length[-1]
+    n = max(int(total / _DS) + 1, 2 * profile.n_points)
+    s = np.linspace(0.0, total, n)
+    y, z = profile.curve(s)
+    return s, y, z
+
+
+def flange_back(profile: Profile) -> FlangeBack:
+    """Locate the flange back of a canonical wheel profile on its smooth curve.
+
+    The flange-back side is the curve from its start to the flange tip (largest ``z``).
+    Its innermost point (smallest ``y``) is the flange back when the curve is within
+    :data:`wrprofile.measures.FLANGE_BACK_FACE_MAX_TILT` (3°) of vertical there — the
+    criterion of the wheel measures' ``"face"`` reference, so alignment and measures agree.
+    An interior innermost point has a vertical tangent by construction.  Otherwise the
+    data stop on the flange-back rounding (``avg_wheel.whl`` starts 15 mm above the tread,
+    MBench S1002 at y = -69.6 where the rounding is 11° from vertical) and the flange back
+    is not in the data.
+
+    This locator belongs to the alignment: unlike :func:`wrprofile.measures.wheel_measures`
+    it also works on a wheel without a flange (it then reports no flange back).
+    """
+    from wrprofile.measures import FLANGE_BACK_FACE_MAX_TILT
+
+    s, y, z = _dense(profile)
+    itip = int(np.argmax(z))
+    if itip == 0:
+        return FlangeBack(float(y[0]), float(z[0]), False, "the largest z is the first point: no flange-back side in the data")
+    ib = int(np.argmin(y[: itip + 1]))
+    if 0 < ib < itip:
+        yb, zb = _refine_min_y(profile, s, ib)
+        return FlangeBack(yb, zb, True, f"the flange-back side turns at y = {yb:.4f}, z = {zb:.3f} (vertical tangent)")
+    yb, zb = float(y[ib]), float(z[ib])
+    dy, dz = profile.curve(s[ib], 1)
+    tilt = math.atan2(abs(float(dy)), abs(float(dz)))
+    lim = math.degrees(FLANGE_BACK_FACE_MAX_TILT)
+    if tilt <= FLANGE_BACK_FACE_MAX_TILT:
+        return FlangeBack(yb, zb, True, f"the curve starts on the flange back at y = {yb:.4f}, z = {zb:.3f} "
+                          f"({math.degrees(tilt):.1f}° from vertical)")
+    return FlangeBack(
+        yb, zb, False,
+        f"the data start at y = {yb:.3f}, z = {zb:.3f} on the flange-back rounding, {math.degrees(tilt):.1f}° from "
+        f"vertical (more than {lim:g}°): the flange back itself is not in the data",
+    )
+
+
+def _shifted(profile: Profile, dy: float, dz: float, step: str) -> Profile:
+    """``profile`` translated by (dy, dz) with ``step`` recorded; the smooth curve is reused.
+
+    A smoothing spline commutes with a translation of the data (it reproduces constants,
+    and the GCV choice of the strength depends on the residuals only), so the fitted
+    curve of the shifted profile is the shifted curve.  Reusing it saves the refit.
+    """
+    if abs(dy) < ALIGN_TOL and abs(dz) < ALIGN_TOL:
+        return replace(profile, provenance=profile.provenance.with_step(step + " - already in place, nothing moved"))
+    out = replace(profile, y=profile.y + dy, z=profile.z + dz, provenance=profile.provenance.with_step(step))
+    cache = profile.__dict__
+    try:
+        if "arc_length" in cache:
+            out.__dict__["arc_length"] = cache["arc_length"]
+        if "_splines" in cache:
+            sy, sz, res = cache["_splines"]
+            out.__dict__["_splines"] = (_plus(sy, dy), _plus(sz, dz), res)
+    except (TypeError, ValueError, AttributeError):  # a spline type we cannot shift: refit lazily
+        out.__dict__.pop("_splines", None)
+    return out
+
+
+def _plus(spline, c: float):
+    """``spline + c`` for a scipy BSpline or CubicSpline."""
+    from scipy.interpolate import BSpline, CubicSpline
+
+    if isinstance(spline, BSpline):  # B-splines form a partition of unity: adding c to the coefficients adds c
+        return BSpline(spline.t, spline.c + c, spline.k, extrapolate=spline.extrapolate)
+    if isinstance(spline, CubicSpline):  # piecewise polynomial: the constant coefficient of each piece
+        coef = spline.c.copy()
+        coef[-1] += c
+        return type(spline).construct_fast(coef, spline.x, spline.extrapolate, spline.axis)
+    raise TypeError(type(spline))
+
+
+def align_wheel(profile: Profile, *, flange_back_y: float = FLANGE_BACK_Y) -> Profile:
+    """Align a canonical wheel profile to its taping line.
+
+    1. Lateral: the flange back (:func:`flange_back`), when it is in the data, is moved to
+       ``y = flange_back_y`` (-70 mm, the taping line 70 mm from the flange back,
+       EN 13715); otherwise the lateral reference of the file is kept, and the step says so.
+    2. Vertical: ``z`` is shifted so that ``z(0) = 0`` on the smooth curve (the tread
+       reference at the taping line, ``methods.md`` §1.1).
+
+    Raises
+    ------
+    ConventionError
+        The profile does not reach the taping line ``y = 0`` after the lateral step.
+    """
+    if profile.kind != "wheel":
+        raise ProfileKindError(f"{profile.label}: align_wheel needs a wheel, got a {profile.kind}")
+    if find_flange(profile.y, profile.z) is None:
+        fb = FlangeBack(math.nan, math.nan, False, "no flange in the data (a flangeless or test wheel)")
+    else:
+        fb = flange_back(profile)
+    if fb.present:
+        dy = flange_back_y - fb.y
+        ystep = f"flange back found ({fb.reason}): shifted dy = {dy:+.6f} mm to put it at y = {flange_back_y:g}"
+    else:
+        dy = 0.0
+        ystep = f"flange back not aligned: {fb.reason}; the file's lateral reference is kept (no lateral shift)"
+    lo, hi = profile.band
+    y0 = -dy
+    if not (lo <= y0 <= hi):
+        raise ConventionError(
+            f"{profile.label}: after the lateral alignment the profile spans y = {lo + dy:.2f} .. {hi + dy:.2f} mm on "
+            "its running band and does not reach the taping line y = 0; the flange back or the lateral reference is "
+            "wrong - read with align=False (CLI --no-align) to keep the file's coordinates"
+        )
+    dz = -float(profile.z_at(y0))
+    zstep = f"tread reference: z(0) = {-dz:+.6f} mm on the smooth curve; shifted dz = {dz:+.6f} mm so that z(0) = 0"
+    out = _shifted(profile, dy, 0.0, ystep)
+    return _shifted(out, 0.0, dz, zstep)
+
+
+def _gauge_side_point(profile: Profile, z_top: float, s_top: float, depth: float) -> tuple[float, float] | None:
+    """Gauge point from the gauge side alone: smallest ``y`` between the top and the first
+    crossing of ``z = z_top + depth`` going from the top towards the start of the curve.
+
+    Used only when the field side does not reach ``depth`` (MiniProf rail measurements that
+    stop just below the top), where :func:`wrprofile.measures.gauge_point` needs both sides.
+    Same definition as there (``methods.md`` §1.3).
+    """
+    from scipy.optimize import brentq
+
+    s, y, z = _dense(profile)
+    i_top = int(np.argmin(np.abs(s - s_top)))
+    z_lim = z_top + depth
+    deep = np.flatnonzero(z[: i_top + 1] >= z_lim)
+    if deep.size == 0:
+        return None
+    i_d = int(deep[-1])
+    if i_d >= i_top:
+        return float(y[i_d]), z_lim
+    s_d = brentq(lambda t: float(profile.curve(t)[1]) - z_lim, s[i_d], s[i_d + 1], xtol=1e-12)
+    y_d = float(profile.curve(s_d)[0])
+    k = i_d + 1 + int(np.argmin(y[i_d + 1 : i_top + 1]))
+    yk, zk = _refine_min_y(profile, s, k)
+    return (y_d, z_lim) if y_d <= yk else (yk, zk)
+
+
+def gauge_side_point(profile: Profile, depth: float = GAUGE_DEPTH) -> tuple[float, float] | None:
+    """Gauge point ``(y, z)`` [mm] of a canonical rail from its gauge side alone, or None.
+
+    The same definition as :func:`wrprofile.measures.gauge_point` (the gauge-face point
+    nearest the track centre between the highest point and ``depth`` below it,
+    ``methods.md`` §1.3), but it does not need the field side to reach ``depth``: a
+    MiniProf rail measurement often stops just below the top on the field side
+    (``avg_HR.BAN``).  None when the gauge side does not reach ``depth`` either.
+    """
+    from wrprofile.measures import highest_point
+
+    ytop, ztop = highest_point(profile)
+    s, y, z = _dense(profile)
+    s_top = float(s[int(np.argmin(np.hypot(y - ytop, z - ztop)))])
+    return _gauge_side_point(profile, ztop, s_top, depth)
+
+
+def _refine_min_y(profile: Profile, s: np.ndarray, k: int) -> tuple[float, float]:
+    """Innermost point near dense sample ``k``: bounded minimisation of ``y(s)``."""
+    from scipy.optimize import minimize_scalar
+
+    lo, hi = s[max(k - 1, 0)], s[min(k + 1, s.size - 1)]
+    if hi <= lo:
+        yk, zk = profile.curve(s[k])
+        return float(yk), float(zk)
+    r = minimize_scalar(lambda t: float(profile.curve(t)[0]), bounds=(lo, hi), method="bounded",
+                        options={"xatol": 1e-10})
+    yk, zk = profile.curve(r.x)
+    return float(yk), float(zk)
+
+
+def align_rail(
+    profile: Profile,
+    *,
+    gauge_depth: float = GAUGE_DEPTH,
+    nominal_gauge_point_y: float = NOMINAL_GAUGE_POINT_Y,
+) -> Profile:
+    """Align a canonical rail profile to its top and head centre.
+
+    1. Vertical: the highest point of the smooth curve
+       (:func:`wrprofile.measures.highest_point`) is moved to ``z = 0``.
+    2. Lateral: with both sides of the head reaching ``gauge_depth`` below the top, the
+       middle of the head at that depth (gauge point + half the width there, from
+       :func:`wrprofile.measures.gauge_point` and
+       :func:`wrprofile.measures.head_width_at_depth`) is moved to ``y = 0``; with only the
+       gauge side reaching it, the gauge point is moved to ``nominal_gauge_point_y``
+       (60E1 upright, -35.9813 mm); otherwise nothing moves laterally.  (A documented
+       choice; see the module docstring.)
+    """
+    from wrprofile import measures
+
+    if profile.kind != "rail":
+        raise ProfileKindError(f"{profile.label}: align_rail needs a rail, got a {profile.kind}")
+    ytop, ztop = measures.highest_point(profile)
+    dz = -ztop
+    out = _shifted(profile, 0.0, dz, f"rail top: highest point of the smooth curve at y = {ytop:.4f}, z = {ztop:+.6f}; "
+                   f"shifted dz = {dz:+.6f} mm to put it at z = 0")
+    try:
+        gp = float(measures.gauge_point(out, depth=gauge_depth))
+        width = float(measures.head_width_at_depth(out, gauge_depth))
+    except ProfileError:
+        gp = width = math.nan
+    if math.isfinite(gp):
+        centre = gp + width / 2.0
+        dy = -centre
+        step = (f"lateral: both sides reach {gauge_depth:g} mm below the top (gauge point y = {gp:.4f}, width "
+                f"{width:.4f} mm there); the head centre at that depth, y = {centre:.4f}, moved to y = 0 "
+                f"(dy = {dy:+.6f} mm)")
+        return _shifted(out, dy, 0.0, step)
+    g = gauge_side_point(out, gauge_depth)
+    if g is not None:
+        dy = nominal_gauge_point_y - g[0]
+        step = (f"lateral: only the gauge side reaches {gauge_depth:g} mm below the top; its gauge point y = {g[0]:.4f} "
+                f"moved to the nominal position y = {nominal_gauge_point_y:g} (60E1 upright, EN 13674-1) "
+                f"(dy = {dy:+.6f} mm)")
+    else:
+        dy = 0.0
+        step = (f"lateral: the gauge side does not reach {gauge_depth:g} mm below the top; no gauge point, "
+                "the lateral origin of the file is kept")
+    return _shifted(out, dy, 0.0, step)
+
+
+def align_profile(profile: Profile) -> Profile:
+    """:func:`align_wheel` or :func:`align_rail`, by ``profile.kind``."""
+    return align_wheel(profile) if profile.kind == "wheel" else align_rail(profile)

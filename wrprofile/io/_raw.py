@@ -1,0 +1,101 @@
+"""What a format reader hands to the conversion: raw points and the evidence about them.
+
+Each reader (``csvfmt``, ``miniprof``, ``simpack``, ``kpf``, ``vampire``) parses its text
+into one or more :class:`RawProfile`; :mod:`wrprofile.io.readers` then resolves units,
+kind and directions (:mod:`wrprofile.convention`), builds the
+:class:`~wrprofile.profile.Profile` and aligns it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from wrprofile.convention import Hint
+from wrprofile.errors import ProfileFormatError
+
+__all__ = ["RawProfile", "read_text", "split_numbers", "NUMBER_SPLIT"]
+
+#: Separators between numbers in a data row: commas, semicolons, blanks, tabs.
+NUMBER_SPLIT = re.compile(r"[,;\s]+")
+#: Share of control characters above which a file counts as binary.
+_BINARY_SHARE = 0.02
+
+
+@dataclass
+class RawProfile:
+    """Raw points of one profile and what the file and its format say about them.
+
+    ``u``, ``v`` are the file's lateral and vertical columns after the format's own
+    processing (SIMPACK spline options, VAMPIRE side selection), in the file's units.
+    ``format_y`` / ``format_z`` / ``lateral_ref`` are keyed by kind, because a format's
+    convention differs between wheels and rails (MiniProf).  ``lateral_ref[kind]`` is
+    ``(u_ref, y_ref, text)``: the file point ``u = u_ref`` lies at canonical ``y = y_ref``
+    (MiniProf wheels: ``X = 0`` is the flange back, ``y = -70``).
+    """
+
+    name: str
+    file: str
+    format: str
+    layout: str
+    u: np.ndarray
+    v: np.ndarray
+    axes: tuple[str, str] = ("y", "z")
+    kind: list[Hint] = field(default_factory=list)
+    file_y: Hint | None = None
+    file_z: Hint | None = None
+    format_y: dict = field(default_factory=dict)
+    format_z: dict = field(default_factory=dict)
+    units: Hint | None = None
+    lateral_ref: dict = field(default_factory=dict)
+    side: Hint | None = None
+    steps: list[str] = field(default_factory=list)
+    source: str = ""
+    metadata: dict = field(default_factory=dict)
+    analytic: bool = False
+    smoothing: float | None = None
+    smoothing_reason: str = ""
+
+
+def read_text(path: Path) -> str:
+    """The text of a profile file, refusing empty and binary files.
+
+    Decoded as UTF-8, falling back to Windows-1252 (MiniProf ``Chars=Win`` files).
+
+    Raises
+    ------
+    ProfileFormatError
+        Empty file, NUL bytes, or mostly control characters.
+    FileNotFoundError, IsADirectoryError, PermissionError
+        From the file system (the CLI reports them in one line).
+    """
+    data = Path(path).read_bytes()
+    if not data.strip():
+        raise ProfileFormatError(f"{path}: the file is empty - no profile points to read")
+    if b"\x00" in data:
+        raise ProfileFormatError(f"{path}: binary data (NUL bytes); profile files are text (CSV, MiniProf, SIMPACK, ...)")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = data.decode("cp1252", errors="replace")
+    control = sum(1 for c in text if (ord(c) < 32 and c not in "\t\r\n\f") or c == "\ufffd")
+    if control > _BINARY_SHARE * len(text):
+        raise ProfileFormatError(
+            f"{path}: {control} of {len(text)} characters are control or undecodable bytes - this is not a text "
+            "profile file"
+        )
+    return text
+
+
+def split_numbers(text: str) -> list[float] | None:
+    """The numbers of a data row, or None when a field is not a number."""
+    parts = [p for p in NUMBER_SPLIT.split(text.strip()) if p]
+    if not parts:
+        return None
+    try:
+        return [float(p) for p in parts]
+    except ValueError:
+        return None

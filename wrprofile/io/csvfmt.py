@@ -1,0 +1,255 @@
+"""Plain-column and canonical CSV profiles (``profiles.md`` §5.7).
+
+Reading: ``#`` lines are comments; ``# key: value`` lines form the header.  An optional
+column line names the columns (``y_mm,z_mm``, ``y,z``, ``y_m,z_m``...); then rows of at
+least two numbers separated by commas, semicolons or blanks.  Recognised header keys
+(case-insensitive):
+
+``profile``/``name``, ``kind`` (wheel/rail), ``side`` (right/left), ``convention``
+(e.g. ``+y field side, +z down``), ``y_direction`` (field/track), ``z_direction``
+(down/up), ``units`` (mm/m), ``origin`` (free text; a text starting with ``flange back``
+puts the file's ``y = 0`` at the flange back of a wheel), ``source``, ``analytic`` (true/false),
+``smoothing`` (``gcv`` or a number), ``inclination`` and any other key (kept as metadata).
+The standard-profile generator (``wrprofile.standards``) writes the same layout; its
+files are read as analytic.
+
+Without a header the columns are taken as canonical (``+y`` field side, ``+z`` down) as
+the *format convention*: the shape overrules it where it can tell (z up is common, e.g.
+the EN 15302 benchmark profiles) and the step says so.
+
+Writing (:func:`format_csv`): the canonical frame, ``# key: value`` header (profile, kind,
+side, source, convention, origin, units, inclination, points, analytic, smoothing,
+file, format, one ``step`` line per provenance step, generator), ``y_mm,z_mm``, rows with
+10 decimals.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from wrprofile.convention import Hint
+from wrprofile.errors import ProfileFormatError
+from wrprofile.io._raw import NUMBER_SPLIT, RawProfile, split_numbers
+from wrprofile.profile import Profile
+
+__all__ = ["parse_csv_text", "format_csv", "parse_convention", "CSV_COLUMNS"]
+
+#: Column line of the canonical CSV (the same as ``wrprofile.standards.CSV_COLUMNS``).
+CSV_COLUMNS = "y_mm,z_mm"
+_GENERATOR = "wrprofile.io"
+
+
+def parse_convention(text: str) -> tuple[str | None, str | None]:
+    """Directions of ``+y`` and ``+z`` in a convention text such as ``+y field side, +z down``.
+
+    Returns ``(y, z)`` with ``y`` in ``("field", "track")`` and ``z`` in ``("down", "up")``,
+    ``None`` where the text does not say.
+    """
+    t = text.lower()
+    y = z = None
+    my = re.search(r"\+?\s*y\b([^,;+]*)", t)
+    mz = re.search(r"\+?\s*z\b([^,;+]*)", t)
+    if my:
+        y = _y_word(my.group(1))
+    if mz:
+        z = _z_word(mz.group(1))
+    return y, z
+
+
+def _y_word(text: str) -> str | None:
+    t = text.lower()
+    if "field" in t or "outer" in t:
+        return "field"
+    if any(w in t for w in ("track", "centre", "center", "gauge", "flange", "inner")):
+        return "track"
+    return None
+
+
+def _z_word(text: str) -> str | None:
+    t = text.lower()
+    if "down" in t:
+        return "down"
+    if re.search(r"\bup", t):
+        return "up"
+    return None
+
+
+def _truthy(text: str) -> bool | None:
+    t = text.strip().lower()
+    if t in ("true", "yes", "1"):
+        return True
+    if t in ("false", "no", "0"):
+        return False
+    return None
+
+
+def parse_csv_text(text: str, path: Path) -> RawProfile:
+    """Parse plain columns / canonical CSV text into a :class:`RawProfile`.
+
+    Raises
+    ------
+    ProfileFormatError
+        A row that is not numbers, a row with one number, or no data rows.
+    """
+    header: dict[str, list[str]] = {}
+    names: list[str] | None = None
+    rows: list[list[float]] = []
+    steps: list[str] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            key, sep, value = s[1:].partition(":")
+            if sep and key.strip():
+                header.setdefault(key.strip().lower(), []).append(value.strip())
+            continue
+        nums = split_numbers(s)
+        if nums is None:
+            if names is None and not rows:
+                names = [p.strip().lower() for p in NUMBER_SPLIT.split(s) if p.strip()]
+                continue
+            raise ProfileFormatError(f"{path}: line {lineno} is not a row of numbers: {s[:60]!r}")
+        if len(nums) < 2:
+            raise ProfileFormatError(f"{path}: line {lineno} has {len(nums)} number; a row needs y and z: {s[:60]!r}")
+        rows.append(nums)
+    if not rows:
+        raise ProfileFormatError(f"{path}: no data rows (expected lines of 'y, z' numbers)")
+    iy, iz = 0, 1
+    units_from_names = None
+    if names is not None:
+        iy, iz, units_from_names = _columns(names, path)
+    width = min(len(r) for r in rows)
+    if max(iy, iz) >= width:
+        raise ProfileFormatError(f"{path}: some rows have only {width} numbers but the columns {names} need {max(iy, iz) + 1}")
+    data = np.array([[r[iy], r[iz]] for r in rows], dtype=float)
+    h = {k: v[-1] for k, v in header.items()}
+
+    def hint(value, what):
+        return Hint(value, "file", f"the CSV header ({what})")
+
+    kind = []
+    if "kind" in h:
+        k = h["kind"].strip().lower()
+        if k not in ("wheel", "rail"):
+            raise ProfileFormatError(f"{path}: header 'kind: {h['kind']}' must be wheel or rail")
+        kind.append(hint(k, f"kind: {k}"))
+    y_dir = z_dir = None
+    if "convention" in h:
+        y_dir, z_dir = parse_convention(h["convention"])
+    for key in ("y_direction", "y direction", "+y"):
+        if key in h:
+            y_dir = _y_word(h[key]) or y_dir
+    for key in ("z_direction", "z direction", "+z"):
+        if key in h:
+            z_dir = _z_word(h[key]) or z_dir
+    file_y = hint(y_dir, f"+y {y_dir}") if y_dir else None
+    file_z = hint(z_dir, f"+z {z_dir}") if z_dir else None
+    units = None
+    if "units" in h:
+        units = Hint(h["units"].strip().lower(), "file", "the CSV header")
+    elif units_from_names:
+        units = Hint(units_from_names, "file", f"the column names {','.join(names)}")
+    side = None
+    if "side" in h and h["side"].strip().lower() in ("left", "right"):
+        side = Hint(h["side"].strip().lower(), "file", "the CSV header")
+    origin = h.get("origin", "")
+    lateral = {}
+    if origin.strip().lower().startswith("flange back"):
+        lateral["wheel"] = (0.0, -70.0, f"the header origin '{origin}': y = 0 at the flange back")
+    analytic = bool(_truthy(h.get("analytic", "")))
+    if h.get("generator", "").startswith("wrprofile.standards"):
+        analytic = True
+    smoothing = None
+    sm = h.get("smoothing", "").strip().lower()
+    if sm and sm not in ("gcv", "none", "auto", "automatic"):
+        try:
+            smoothing = float(sm.split()[0])
+        except ValueError:
+            raise ProfileFormatError(f"{path}: header 'smoothing: {h['smoothing']}' must be gcv or a number") from None
+    if header:
+        steps.append(f"CSV header: {', '.join(f'{k}: {v[-1]}' for k, v in header.items() if k != 'step')}")
+    if "step" in header:
+        steps.extend(f"(recorded in the file) {s}" for s in header["step"])
+    layout = "canonical CSV with '# key: value' header" if header else "plain columns without header"
+    steps.insert(0, f"read {layout}, {len(rows)} points" + (f", columns {names}" if names else ""))
+    return RawProfile(
+        name=h.get("profile") or h.get("name") or path.stem,
+        file=str(path),
+        format="csv",
+        layout=layout,
+        u=data[:, 0],
+        v=data[:, 1],
+        axes=("y", "z"),
+        kind=kind,
+        file_y=file_y,
+        file_z=file_z,
+        format_y={k: Hint("field", "format", "the CSV default (+y field side)") for k in ("wheel", "rail")},
+        format_z={k: Hint("down", "format", "the CSV default (+z down)") for k in ("wheel", "rail")},
+        units=units,
+        lateral_ref=lateral,
+        side=side,
+        steps=steps,
+        source=h.get("source", ""),
+        metadata={k: v[-1] for k, v in header.items()},
+        analytic=analytic,
+        smoothing=smoothing,
+        smoothing_reason=f"the CSV header smoothing: {h.get('smoothing', '')}",
+    )
+
+
+def _columns(names: list[str], path: Path) -> tuple[int, int, str | None]:
+    def find(axis):
+        for i, n in enumerate(names):
+            base = re.split(r"[\s_\[(]", n, maxsplit=1)[0]
+            if base == axis:
+                return i
+        return None
+
+    iy, iz = find("y"), find("z")
+    if iy is None or iz is None:
+        iy, iz = 0, 1
+    units = None
+    sel = " ".join(names[i] for i in (iy, iz) if i < len(names))
+    if re.search(r"(_|\[|\()mm\b", sel):
+        units = "mm"
+    elif re.search(r"(_|\[|\()m\b", sel):
+        units = "m"
+    return iy, iz, units
+
+
+def format_csv(profile: Profile) -> str:
+    """The canonical CSV text of ``profile``: ``# key: value`` header, ``y_mm,z_mm``, rows (10 decimals)."""
+    from wrprofile import __version__
+
+    prov = profile.provenance
+    if profile.kind == "wheel":
+        origin = "taping line (nominal rolling circle), 70 mm from the flange back; z = r - r0"
+        inclination = "none"
+    else:
+        origin = "top of the head (highest point) at z = 0; lateral origin as aligned (see the steps)"
+        inclination = "as in the source data"
+    items = [
+        ("profile", profile.name),
+        ("kind", profile.kind),
+        ("side", profile.side),
+        ("source", prov.source or "-"),
+        ("convention", "+y field side, +z down"),
+        ("origin", origin),
+        ("units", "mm"),
+        ("inclination", inclination),
+        ("points", str(profile.n_points)),
+        ("analytic", "true" if profile.analytic else "false"),
+        ("smoothing", "gcv" if profile.smoothing is None else repr(float(profile.smoothing))),
+    ]
+    if prov.file:
+        items.append(("file", prov.file))
+    if prov.format:
+        items.append(("format", prov.format))
+    items += [("step", s.replace("\n", " ")) for s in prov.steps]
+    items.append(("generator", f"{_GENERATOR} {__version__}"))
+    head = "".join(f"# {k}: {v}\n" for k, v in items) + CSV_COLUMNS + "\n"
+    return head + "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(profile.y, profile.z))

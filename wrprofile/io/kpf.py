@@ -1,0 +1,91 @@
+"""GENSYS KPF profiles: ``.wheel`` and ``.rail``, plain ``Y Z`` columns (``profiles.md`` §5.3).
+
+``#`` starts a comment.  Source: gensys.se/doc_html/kpf.html and kpf_kpf.html: "Positive
+direction for the Y-coordinate is toward the center of the track for both wheels.
+Positive direction for the Z-coordinate is downwards. The origin … at the Nominal Running
+Circle."  Rails (``uic60i00.rail``, the KPF_ROT manual): ``Z`` down, ``Y`` towards the track
+centre; with ADJUST_ZERO the origin lies on the rail top, 32.5 mm field-side of the gauge
+point.  So ``y = -Y``, ``z = Z`` for both kinds; the shape test checks it.  The format is
+recognised by the extension (or ``fmt="kpf"``): its content is indistinguishable from
+plain columns.
+
+Writing (:func:`format_kpf`): ``Y = -y``, ``Z = z`` in order of increasing ``Y`` (the
+manual's example starts at the field side of a wheel), ``#`` comment header, 10 decimals.
+The lateral origin is the canonical one (taping line / head centre line as aligned), not
+GENSYS's ADJUST_ZERO position.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from wrprofile.convention import Hint
+from wrprofile.errors import ProfileFormatError
+from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.profile import Profile
+
+__all__ = ["parse_kpf_text", "format_kpf"]
+
+
+def parse_kpf_text(text: str, path: Path) -> RawProfile:
+    """Parse a KPF ``.wheel``/``.rail`` file.
+
+    Raises
+    ------
+    ProfileFormatError
+    """
+    rows = []
+    comments = []
+    for lineno, ln in enumerate(text.splitlines(), start=1):
+        body, _, comment = ln.partition("#")
+        if comment.strip():
+            comments.append(comment.strip())
+        s = body.strip()
+        if not s:
+            continue
+        nums = split_numbers(s)
+        if nums is None or len(nums) < 2:
+            raise ProfileFormatError(f"{path}: line {lineno} is not a 'Y Z' row: {s[:60]!r}")
+        rows.append(nums[:2])
+    if not rows:
+        raise ProfileFormatError(f"{path}: no 'Y Z' rows in the KPF file")
+    data = np.array(rows, dtype=float)
+    ext = path.suffix.lower()
+    kind = []
+    if ext in (".wheel", ".rail"):
+        k = ext[1:]
+        kind.append(Hint(k, "extension", f"the GENSYS KPF extension {ext}"))
+    fy = Hint("track", "format", "the GENSYS KPF convention (+Y towards the track centre)")
+    fz = Hint("down", "format", "the GENSYS KPF convention (+Z downwards)")
+    return RawProfile(
+        name=path.stem,
+        file=str(path),
+        format="kpf",
+        layout="GENSYS KPF two-column file",
+        u=data[:, 0],
+        v=data[:, 1],
+        axes=("Y", "Z"),
+        kind=kind,
+        format_y={"wheel": fy, "rail": fy},
+        format_z={"wheel": fz, "rail": fz},
+        units=Hint("mm", "format", "GENSYS KPF files are in millimetres"),
+        steps=[f"read GENSYS KPF file: {len(rows)} points"],
+        source="; ".join(comments[:3]),
+        metadata={"comments": comments},
+    )
+
+
+def format_kpf(profile: Profile, file_name: str) -> str:
+    """KPF text of a canonical profile: ``Y = -y``, ``Z = z``, increasing ``Y``."""
+    what = "wheel: origin at the nominal running circle" if profile.kind == "wheel" else "rail: origin as aligned"
+    head = [
+        f"# {file_name}: {profile.name} written by wrprofile (GENSYS KPF, {what})",
+        "# Y positive towards the track centre, Z positive downwards, mm",
+        f"# source: {profile.provenance.source}".replace("\n", " "),
+    ]
+    head += [f"# step: {s}" for s in profile.provenance.steps]
+    Y, Z = -profile.y[::-1], profile.z[::-1]
+    rows = [f"{a:.10f} {b:.10f}" for a, b in zip(Y, Z)]
+    return "\n".join(head + rows) + "\n"

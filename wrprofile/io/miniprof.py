@@ -1,0 +1,385 @@
+"""MiniProf (Greenwood Engineering) text files: ``.whl`` wheels, ``.ban`` rails, ``.mpt`` multi-part.
+
+Three layouts (``profiles.md`` §5.1; eve70a/CONTACT ``matlab/read_miniprof.m``):
+
+1. **old** — the first lines contain ``MINIPROF`` (2020 variant: first line
+   ``#MINIWHEELPROF``), then label lines and an ``Sd Sh qR (Sd/Sh/qR)`` line; the data
+   follow the first empty line, ``X Y [0.000]``;
+2. **keyword** — ``Key=Value`` header lines (``ColumnDef`` names the data columns,
+   ``X,Y`` or ``X,Y,A,C``...), then the data rows;
+3. **multi-part** ``.mpt`` — INI-like sections ``[FileInfo]``, ``[ProfileNInfo]``,
+   ``[ProfileNPoints]``; a part may also carry AutoCAD line entities
+   ``MPDn=L x1 y1 x2 y2`` (``MPDC`` = their count), used for the points when the part has
+   no points section.
+
+As in CONTACT, everything after ``"``, ``!`` or ``%`` on a data line is a comment: a data
+row starting with ``"`` is a masked (excluded) point; a header line starting with ``"`` is
+a disabled entry.  A leading ``%`` of a header *value* (``Side=%L``, MiniProf for Windows)
+is dropped.
+
+Conventions of the format (checked against the shape of every file):
+
+* wheel: ``X = 0`` at the flange back, increasing towards the field side; ``Y`` positive
+  towards the flange tip (down in the canonical sense): ``y = X - 70``, ``z = Y``;
+* rail: ``Y`` up, gauge face at ``+X``: ``y = -X``, ``z = -Y``.
+
+The header values ``Sd``, ``Sh``, ``qR`` are kept as metadata only: they need not match the
+points (``Car7216_0001r.whl``), and wrprofile recomputes the measures from the points.
+
+Writing (:func:`format_miniprof`): keyword layout, ``ColumnDef=X,Y``, the conventions
+above, 10 decimals.
+"""
+
+from __future__ import annotations
+
+import re
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+
+from wrprofile.convention import Hint
+from wrprofile.errors import ProfileFormatError
+from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.profile import Profile
+
+__all__ = ["parse_miniprof_text", "format_miniprof", "looks_like_miniprof"]
+
+_WHEEL_KEYS = {"sd", "sh", "qr", "wheeldiametertaperline", "diameterflange", "diametertaperline", "wheeladjustpoint",
+               "wheelid"}
+_RAIL_KEYS = {"rail", "w1", "w2", "w3", "crownradius", "crownr", "railangle", "railaligntype", "railgaugepoint", "gauge"}
+_KNOWN_KEYS = {"columndef", "xypoints", "programname", "programver", "mptypeno", "mpserno", "filename", "xoffset",
+               "yoffset", "refpoint1", "chars", "date", "time"}
+
+
+def looks_like_miniprof(text: str) -> str | None:
+    """``"old"``, ``"mpt"`` or ``"keyword"`` when the text is a MiniProf file, else None."""
+    lines = text.splitlines()
+    head = [ln.strip() for ln in lines[:3]]
+    if any(h.startswith(("MINIPROF", "#MINIWHEELPROF", '"MINIPROF')) for h in head):
+        return "old"
+    if any(h.startswith("[FileInfo]") for h in head) or any(ln.startswith("[Profile") for ln in lines[:50]):
+        return "mpt"
+    keys = set()
+    for ln in lines[:200]:
+        if ln.lstrip().startswith(("#", "!")):
+            continue
+        k, sep, _ = ln.strip().lstrip('"').partition("=")
+        if sep:
+            keys.add(k.strip().lower())
+    if len(keys & _KNOWN_KEYS) >= 2:
+        return "keyword"
+    return None
+
+
+def _strip_comment(s: str) -> str:
+    for c in '"!%':
+        i = s.find(c)
+        if i >= 0:
+            s = s[:i]
+    return s.strip()
+
+
+def _base(path: Path, layout: str, steps: list[str], meta: dict) -> dict:
+    ext = path.suffix.lower()
+    kind = []
+    if ext == ".whl":
+        kind.append(Hint("wheel", "extension", "the MiniProf extension .whl"))
+    elif ext == ".ban":
+        kind.append(Hint("rail", "extension", "the MiniProf extension .ban"))
+    return dict(
+        file=str(path),
+        format="miniprof",
+        layout=layout,
+        axes=("X", "Y"),
+        kind=kind,
+        format_y={
+            "wheel": Hint("field", "format", "the MiniProf wheel convention (X = 0 at the flange back, X increasing "
+                                             "towards the field side)"),
+            "rail": Hint("track", "format", "the MiniProf rail convention (gauge face at +X)"),
+        },
+        format_z={
+            "wheel": Hint("down", "format", "the MiniProf wheel convention (Y positive towards the flange tip)"),
+            "rail": Hint("up", "format", "the MiniProf rail convention (Y up)"),
+        },
+        units=Hint("mm", "format", "MiniProf files are in millimetres"),
+        lateral_ref={"wheel": (0.0, -70.0, "MiniProf wheel convention: X = 0 at the flange back, i.e. y = -70")},
+        steps=steps,
+        metadata=meta,
+    )
+
+
+def _measures_step(meta: dict) -> str | None:
+    vals = [meta.get(k) for k in ("Sd", "Sh", "qR")]
+    if all(v not in (None, "") for v in vals):
+        return (f"header Sd/Sh/qR = {vals[0]}/{vals[1]}/{vals[2]} mm kept as metadata only (the measures are "
+                "recomputed from the points)")
+    return None
+
+
+def parse_miniprof_text(text: str, path: Path) -> list[RawProfile]:
+    """Parse a MiniProf file into one :class:`RawProfile` per part (one for ``.whl``/``.ban``).
+
+    Raises
+    ------
+    ProfileFormatError
+    """
+    layout = looks_like_miniprof(text) or "keyword"
+    if layout == "old":
+        return [_parse_old(text, path)]
+    if layout == "mpt":
+        return _parse_mpt(text, path)
+    return [_parse_keyword(text, path)]
+
+
+def _data_row(line: str, lineno: int, path: Path, counts: dict) -> list[float] | None:
+    raw = line.strip()
+    s = _strip_comment(raw)
+    if not s:
+        if raw:
+            counts["masked"] += 1
+        return None
+    nums = split_numbers(s)
+    if nums is None or len(nums) < 2:
+        raise ProfileFormatError(f"{path}: line {lineno} is not a data row of numbers: {raw[:60]!r}")
+    return nums
+
+
+def _parse_old(text: str, path: Path) -> RawProfile:
+    lines = text.splitlines()
+    try:
+        blank = next(i for i, ln in enumerate(lines) if not ln.strip())
+    except StopIteration:
+        raise ProfileFormatError(f"{path}: old-style MiniProf file without the empty line that starts the data") from None
+    header = lines[:blank]
+    meta: dict = {"layout": "old"}
+    first = header[0].strip() if header else ""
+    wheel_declared = None
+    if first.startswith("#MINIWHEELPROF"):
+        layout = "MiniProf 2020 layout (#MINIWHEELPROF)"
+        wheel_declared = "the first line #MINIWHEELPROF"
+    else:
+        layout = "MiniProf old layout (MINIPROF header)"
+    meta["first_line"] = first
+    for i, ln in enumerate(header):
+        s = ln.strip().lstrip('"').strip()
+        if ":" in s and "." in s.split(":")[0]:
+            k, _, v = s.partition(":")
+            meta[k.strip(" .")] = v.strip()
+        if "(Sd/Sh/qR)" in s:
+            nums = re.findall(r"[-+]?\d+(?:\.\d*)?", s.replace("(Sd/Sh/qR)", ""))
+            if len(nums) < 3 and i > 0:
+                nums = re.findall(r"[-+]?\d+(?:\.\d*)?", header[i - 1].strip().lstrip('"'))
+            if len(nums) >= 3:
+                meta["Sd"], meta["Sh"], meta["qR"] = nums[:3]
+            wheel_declared = wheel_declared or "the wheel-measures line (Sd/Sh/qR) of the header"
+    counts = {"masked": 0}
+    rows = []
+    for k, ln in enumerate(lines[blank + 1 :], start=blank + 2):
+        r = _data_row(ln, k, path, counts)
+        if r is not None:
+            rows.append(r)
+    if not rows:
+        raise ProfileFormatError(f"{path}: no data rows after the header")
+    steps = [f"read {layout}: {len(rows)} points (columns X, Y)"
+             + (f", {counts['masked']} masked rows skipped" if counts["masked"] else "")]
+    m = _measures_step(meta)
+    if m:
+        steps.append(m)
+    base = _base(path, layout, steps, meta)
+    if wheel_declared:
+        base["kind"] = [Hint("wheel", "file", wheel_declared)] + base["kind"]
+    data = np.array([r[:2] for r in rows], dtype=float)
+    return RawProfile(name=path.stem, u=data[:, 0], v=data[:, 1], **base)
+
+
+def _columns(coldef: str | None, path: Path, steps: list[str]) -> tuple[int, int]:
+    if not coldef:
+        steps.append("no ColumnDef in the header: the first two columns are taken as X, Y")
+        return 0, 1
+    cols = [c.strip().upper() for c in coldef.split(",")]
+    if "X" not in cols or "Y" not in cols:
+        raise ProfileFormatError(f"{path}: ColumnDef={coldef} does not name the X and Y columns")
+    return cols.index("X"), cols.index("Y")
+
+
+def _keyvalue(s: str) -> tuple[str, str]:
+    k, _, v = s.partition("=")
+    v = v.strip()
+    if v.startswith("%"):
+        v = v[1:]
+    return k.strip(), v.strip()
+
+
+def _kind_from_keys(meta: dict) -> list[Hint]:
+    present = {k.lower() for k, v in meta.items() if v not in ("", None)}
+    w, r = present & _WHEEL_KEYS, present & _RAIL_KEYS
+    if w and not r:
+        return [Hint("wheel", "file", f"the wheel keys of the header ({', '.join(sorted(w))})")]
+    if r and not w:
+        return [Hint("rail", "file", f"the rail keys of the header ({', '.join(sorted(r))})")]
+    return []
+
+
+def _parse_keyword(text: str, path: Path) -> RawProfile:
+    meta: dict = {}
+    rows = []
+    counts = {"masked": 0}
+    disabled = 0
+    for lineno, ln in enumerate(text.splitlines(), start=1):
+        raw = ln.strip()
+        if not raw:
+            continue
+        if raw.startswith('"'):
+            rest = raw.lstrip('"').strip()
+            if split_numbers(rest) is not None:
+                counts["masked"] += 1
+            else:
+                disabled += 1
+            continue
+        if "=" in raw:
+            k, v = _keyvalue(raw)
+            meta[k] = v
+            continue
+        r = _data_row(raw, lineno, path, counts)
+        if r is not None:
+            rows.append(r)
+    if not rows:
+        raise ProfileFormatError(f"{path}: no data rows in the MiniProf file")
+    steps: list[str] = []
+    ix, iy = _columns(meta.get("ColumnDef"), path, steps)
+    width = min(len(r) for r in rows)
+    if max(ix, iy) >= width:
+        raise ProfileFormatError(f"{path}: ColumnDef={meta.get('ColumnDef')} needs {max(ix, iy) + 1} columns, "
+                                 f"some rows have {width}")
+    layout = f"MiniProf keyword layout (ColumnDef={meta.get('ColumnDef', 'X,Y')})"
+    first = f"read {layout}: {len(rows)} points"
+    if counts["masked"]:
+        first += f", {counts['masked']} points masked with '\"' skipped"
+    if disabled:
+        first += f", {disabled} disabled header entries ignored"
+    steps.insert(0, first)
+    n_decl = meta.get("XYPoints")
+    if n_decl not in (None, ""):
+        try:
+            nd = int(float(n_decl))
+        except ValueError:
+            nd = None
+        if nd is not None and nd != len(rows):
+            steps.append(f"XYPoints={nd} in the header, {len(rows)} points read"
+                         + (f" ({counts['masked']} masked)" if counts["masked"] else ""))
+    m = _measures_step(meta)
+    if m:
+        steps.append(m)
+    base = _base(path, layout, steps, meta)
+    base["kind"] = _kind_from_keys(meta) + base["kind"]
+    side = meta.get("Side", "").strip().upper()
+    data = np.array([[r[ix], r[iy]] for r in rows], dtype=float)
+    raw = RawProfile(name=path.stem, u=data[:, 0], v=data[:, 1], **base)
+    if side in ("L", "R", "LEFT", "RIGHT"):
+        raw.side = Hint("left" if side.startswith("L") else "right", "file", f"the MiniProf header Side={side}")
+    return raw
+
+
+def _parse_mpt(text: str, path: Path) -> list[RawProfile]:
+    sections: dict[str, list[tuple[int, str]]] = {}
+    order: list[str] = []
+    cur = None
+    for lineno, ln in enumerate(text.splitlines(), start=1):
+        s = ln.strip()
+        if s.startswith("[") and s.endswith("]"):
+            cur = s[1:-1]
+            sections.setdefault(cur, [])
+            order.append(cur)
+            continue
+        if cur is not None and s:
+            sections[cur].append((lineno, s))
+    file_info = {}
+    for _, s in sections.get("FileInfo", []):
+        if "=" in s:
+            k, v = _keyvalue(s)
+            file_info[k] = v
+    parts = sorted({int(m.group(1)) for n in order if (m := re.fullmatch(r"Profile(\d+)(Info|Points)", n))})
+    if not parts:
+        raise ProfileFormatError(f"{path}: multi-part MiniProf file without [ProfileNInfo]/[ProfileNPoints] sections")
+    out = []
+    for n in parts:
+        info: dict = {}
+        mpd: list[tuple[int, list[float]]] = []
+        for lineno, s in sections.get(f"Profile{n}Info", []):
+            if s.startswith('"') or "=" not in s:
+                continue
+            k, v = _keyvalue(s)
+            if re.fullmatch(r"MPD\d+", k, flags=re.IGNORECASE):
+                fields = v.split()
+                if not fields or fields[0].upper() != "L":
+                    raise ProfileFormatError(f"{path}: line {lineno}: CAD entity {k}={v[:40]!r} is not a line 'L x1 y1 x2 y2'")
+                nums = split_numbers(" ".join(fields[1:]))
+                if nums is None or len(nums) != 4:
+                    raise ProfileFormatError(f"{path}: line {lineno}: CAD line {k} needs four numbers, got {v[:60]!r}")
+                mpd.append((int(k[3:]), nums))
+            else:
+                info[k] = v
+        steps: list[str] = []
+        counts = {"masked": 0}
+        rows = []
+        for lineno, s in sections.get(f"Profile{n}Points", []):
+            r = _data_row(s, lineno, path, counts)
+            if r is not None:
+                rows.append(r)
+        layout = f"MiniProf multi-part file, part {n} of {len(parts)}"
+        if rows:
+            ix, iy = _columns(info.get("ColumnDef"), path, steps)
+            data = np.array([[r[ix], r[iy]] for r in rows], dtype=float)
+            first = f"read {layout}: {len(rows)} points from [Profile{n}Points]"
+            if mpd:
+                first += f"; its {len(mpd)} CAD line entities (MPDC={info.get('MPDC', '?')}) are not used"
+        elif mpd:
+            mpd.sort()
+            segs = np.array([m[1] for m in mpd])
+            pts = np.vstack([segs[:1, :2], segs[:, 2:]])
+            gaps = np.hypot(*(segs[1:, :2] - segs[:-1, 2:]).T)
+            data = pts
+            first = f"read {layout}: no points section; {len(mpd)} CAD line entities chained into {len(pts)} points"
+            if gaps.size and gaps.max() > 1e-6:
+                first += f" (largest gap between consecutive lines {gaps.max():.3g} mm)"
+        else:
+            raise ProfileFormatError(f"{path}: part {n} has neither points nor CAD line entities")
+        if "MPDC" in info and mpd and str(len(mpd)) != info["MPDC"].strip():
+            steps.append(f"MPDC={info['MPDC']} but {len(mpd)} CAD lines found")
+        steps.insert(0, first)
+        meta = {"FileInfo": file_info, **info, "part": n, "parts": len(parts)}
+        base = _base(path, layout, steps, meta)
+        base["kind"] = _kind_from_keys(info) + base["kind"]
+        raw = RawProfile(name=f"{path.stem} part {n}", u=data[:, 0], v=data[:, 1], **base)
+        out.append(raw)
+    return out
+
+
+def format_miniprof(profile: Profile, file_name: str) -> str:
+    """MiniProf keyword-layout text of a canonical profile (``X = y + 70, Y = z`` wheels; ``X = -y, Y = -z`` rails)."""
+    from wrprofile import __version__
+
+    now = datetime.now()
+    if profile.kind == "wheel":
+        x, yv = profile.y + 70.0, profile.z
+    else:
+        x, yv = -profile.y, -profile.z
+    comment = (profile.provenance.source or profile.name).replace("\n", " ")
+    head = [
+        f"FileName={file_name}",
+        "ProgramName=wrprofile",
+        f"ProgramVer={__version__}",
+        f"Date={now:%d/%m/%Y}",
+        f"Time={now:%H:%M:%S}",
+        f"Comment={comment}",
+        f"Side={'L' if profile.side == 'left' else 'R'}",
+        "Xoffset=0.0000",
+        "Yoffset=0.0000",
+        "ColumnDef=X,Y",
+        f"XYPoints={profile.n_points}",
+    ]
+    if profile.kind == "rail":
+        head.append("Rail=" + ("left" if profile.side == "left" else "right"))
+    rows = "".join(f" {a:.10f} {b:.10f}\n" for a, b in zip(x, yv))
+    return "\n".join(head) + "\n\n" + rows

@@ -1,0 +1,401 @@
+"""Reading profile files: format detection, conversion to the canonical frame, alignment.
+
+:func:`read_profile` is the one entry point.  The format is chosen by the file's content
+and extension together (``docs/formats.md``):
+
+=============  =======================================  ======================================
+format         content signature                        extensions
+=============  =======================================  ======================================
+``miniprof``   ``MINIPROF``/``#MINIWHEELPROF`` in the   ``.whl`` ``.ban`` ``.mpt``
+               first lines, ``[FileInfo]``, or MiniProf
+               ``Key=Value`` keys (``ColumnDef``...)
+``simpack``    ``header.begin``/``spline.begin`` and    ``.prw`` ``.prr``
+               ``point.begin``
+``vampire``    first line ``WHEELPROFILE``/``RAILPROFILE``  ``.whe`` ``.rai``
+``kpf``        (plain columns)                          ``.wheel`` ``.rail``
+``csv``        ``#`` header and/or columns of numbers   ``.csv`` ``.txt`` ``.dat``, anything else
+=============  =======================================  ======================================
+
+A recognisable content signature wins over the extension (and the step says so);
+``fmt=`` forces a format.  Then, for every profile (:func:`build_profile`):
+
+1. finite values and at least 10 points (``ProfileError``);
+2. units (:func:`wrprofile.convention.resolve_units`, ``UnitError``);
+3. kind and axis directions (:func:`wrprofile.convention.orient`:
+   ``ProfileKindError``/``ConventionError``);
+4. the lateral reference of the format (MiniProf wheels: ``X = 0`` is the flange back);
+5. canonical point order (reversed when the file runs field → flange back / gauge);
+6. the :class:`~wrprofile.profile.Profile` (its own checks: repeated, zig-zag, loops);
+7. alignment (:func:`wrprofile.convention.align_profile`) unless ``align=False``.
+
+Each step is recorded in ``Provenance.steps``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from wrprofile.convention import (
+    Hint,
+    Orientation,
+    align_profile,
+    check_direction,
+    check_kind,
+    check_raw_points,
+    check_units,
+    drop_repeated,
+    orient,
+    repair_stitches,
+    resolve_units,
+)
+from wrprofile.errors import ProfileError, ProfileFormatError, ProfileKindError
+from wrprofile.io._raw import RawProfile, read_text
+from wrprofile.io.csvfmt import parse_csv_text
+from wrprofile.io.kpf import parse_kpf_text
+from wrprofile.io.miniprof import looks_like_miniprof, parse_miniprof_text
+from wrprofile.io.simpack import looks_like_simpack, parse_simpack_text
+from wrprofile.io.vampire import looks_like_vampire, parse_vampire_text
+from wrprofile.profile import SIDES, Profile, Provenance
+
+__all__ = ["read_profile", "read_profiles", "load_profile", "read_raw", "build_profile", "detect_format",
+           "READ_FORMATS", "EXTENSIONS"]
+
+Format = Literal["csv", "miniprof", "simpack", "kpf", "vampire"]
+#: Formats the readers understand.
+READ_FORMATS: tuple[str, ...] = ("csv", "miniprof", "simpack", "kpf", "vampire")
+#: File extension -> format.
+EXTENSIONS: dict[str, str] = {
+    ".csv": "csv", ".txt": "csv", ".dat": "csv",
+    ".whl": "miniprof", ".ban": "miniprof", ".mpt": "miniprof",
+    ".prw": "simpack", ".prr": "simpack",
+    ".wheel": "kpf", ".rail": "kpf",
+    ".whe": "vampire", ".rai": "vampire",
+}
+
+
+def _check_format(fmt: str | None) -> str | None:
+    if fmt is None:
+        return None
+    f = str(fmt).strip().lower()
+    if f not in READ_FORMATS:
+        raise ProfileFormatError(f"unknown profile format {fmt!r}; known: {', '.join(READ_FORMATS)}")
+    return f
+
+
+def detect_format(path: Path, text: str) -> tuple[str, str]:
+    """The format of a profile file and a sentence saying how it was chosen."""
+    ext = path.suffix.lower()
+    by_ext = EXTENSIONS.get(ext)
+    if looks_like_vampire(text):
+        by_content, what = "vampire", "a VAMPIRE first line"
+    elif looks_like_simpack(text):
+        by_content, what = "simpack", "SIMPACK sections"
+    elif (mp := looks_like_miniprof(text)) is not None:
+        by_content, what = "miniprof", f"a MiniProf {mp} header"
+    else:
+        by_content, what = None, None
+    if by_content is None:
+        fmt = by_ext if by_ext in ("kpf", "csv") else "csv"
+        if by_ext not in (None, "kpf", "csv"):
+            raise ProfileFormatError(
+                f"{path}: the extension {ext} means {by_ext}, but the content has no {by_ext} structure "
+                "(plain columns?); pass fmt='csv' (CLI --format csv) to read it as plain columns"
+            )
+        how = f"format {fmt}: {'extension ' + ext if by_ext else 'plain columns (no format signature)'}"
+        return fmt, how
+    if by_ext is not None and by_ext != by_content:
+        return by_content, f"format {by_content}: the content has {what} (the extension {ext} suggests {by_ext})"
+    return by_content, f"format {by_content}: {what}" + (f" and the extension {ext}" if by_ext else "")
+
+
+def _parse(fmt: str, text: str, path: Path) -> list[RawProfile]:
+    if fmt == "csv":
+        return [parse_csv_text(text, path)]
+    if fmt == "miniprof":
+        return parse_miniprof_text(text, path)
+    if fmt == "simpack":
+        return [parse_simpack_text(text, path)]
+    if fmt == "kpf":
+        return [parse_kpf_text(text, path)]
+    return parse_vampire_text(text, path)
+
+
+def read_raw(path, *, fmt: str | None = None) -> list[RawProfile]:
+    """Parse a file into raw profiles (no conversion yet); one per part or side."""
+    path = Path(path)
+    fmt = _check_format(fmt)
+    text = read_text(path)
+    if fmt is None:
+        fmt, how = detect_format(path, text)
+    else:
+        how = f"format {fmt} (given)"
+    raws = _parse(fmt, text, path)
+    for r in raws:
+        r.steps.insert(0, how)
+    return raws
+
+
+def build_profile(
+    raw: RawProfile,
+    *,
+    kind: str | None = None,
+    side: str | None = None,
+    units: str | None = None,
+    y_direction: str | None = None,
+    z_direction: str | None = None,
+    align: bool = True,
+    smoothing: float | None = None,
+    drop_duplicates: bool = False,
+    repair: bool = True,
+) -> tuple[Profile, Orientation]:
+    """Convert a :class:`RawProfile` to a canonical :class:`Profile` (module docstring, steps 1-7)."""
+    label = raw.file
+    kind, units = check_kind(kind), check_units(units)
+    y_direction, z_direction = check_direction(y_direction, "y"), check_direction(z_direction, "z")
+    if side is not None and side not in SIDES:
+        raise ProfileError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
+    u0, v0 = np.asarray(raw.u, float), np.asarray(raw.v, float)
+    check_raw_points(u0, v0, label)
+    steps = list(raw.steps)
+    if drop_duplicates:
+        u0, v0, step = drop_repeated(u0, v0, raw.axes)
+        if step:
+            steps.append(step)
+    if repair:
+        u0, v0, rsteps = repair_stitches(u0, v0, axes=raw.axes, label=label)
+        steps += rsteps
+        check_raw_points(u0, v0, label)
+    factor, ustep = resolve_units(u0, v0, option=units, declared=raw.units, label=label)
+    steps.append(ustep)
+    u, v = u0 * factor, v0 * factor
+    ua, va = raw.axes
+    khints = list(raw.kind)
+    if kind is not None:
+        khints.insert(0, Hint(kind, "option", f"the kind option ({kind})"))
+    yopt = [Hint(y_direction, "option", f"the y-direction option ({y_direction})")] if y_direction else []
+    zopt = [Hint(z_direction, "option", f"the z-direction option ({z_direction})")] if z_direction else []
+
+    # the format conventions depend on the kind: orient() picks them once the kind is known
+    yh = {k: yopt + ([raw.file_y] if raw.file_y else []) + ([raw.format_y[k]] if k in raw.format_y else [])
+          for k in ("wheel", "rail")}
+    zh = {k: zopt + ([raw.file_z] if raw.file_z else []) + ([raw.format_z[k]] if k in raw.format_z else [])
+          for k in ("wheel", "rail")}
+    o = orient(u, v, kind=khints, y=yh, z=zh, axes=raw.axes, label=label)
+    steps += list(o.steps)
+    u_ref, y_ref, reftext = raw.lateral_ref.get(o.kind, (0.0, 0.0, ""))
+    y = o.y_sign * (u - u_ref * factor) + y_ref
+    z = o.z_sign * v
+    if reftext:
+        sign = "+" if o.y_sign > 0 else "-"
+        steps.append(f"lateral reference: {reftext}: y = {sign}({ua} - {u_ref * factor:g}) {y_ref:+g}")
+    if y[-1] < y[0]:
+        y, z = y[::-1], z[::-1]
+        end = "the flange back" if o.kind == "wheel" else "the gauge side"
+        steps.append(f"point order reversed: the file runs from the field side to {end}; canonical order is "
+                     f"{end} -> field side")
+    if side is None:
+        if raw.side is not None:
+            side = raw.side.value
+            steps.append(f"side: {side} ({raw.side.reason})")
+        else:
+            side = "right"
+    elif raw.side is not None and raw.side.value != side:
+        steps.append(f"side: {side} (given; {raw.side.reason} says {raw.side.value})")
+    if smoothing is None and raw.smoothing is not None:
+        smoothing = raw.smoothing
+        steps.append(f"smoothing lam = {smoothing:g} ({raw.smoothing_reason or 'from the file'}; pass smoothing= to "
+                     "override)")
+    prov = Provenance(source=raw.source or raw.layout, file=raw.file, format=raw.format, steps=tuple(steps))
+    profile = Profile(raw.name, y, z, kind=o.kind, side=side, provenance=prov, smoothing=smoothing,
+                      analytic=raw.analytic)
+    if align:
+        profile = align_profile(profile)
+    else:
+        profile = profile.with_points(profile.y, profile.z, "not aligned (align=False): the file's origin is kept")
+    return profile, o
+
+
+def _pick_part(raws: list[RawProfile], *, side: str | None, part: int | None, path: Path) -> tuple[RawProfile, str | None]:
+    if len(raws) == 1:
+        if part not in (None, 1):
+            raise ProfileFormatError(f"{path}: has one profile; part={part} does not exist")
+        return raws[0], None
+    if raws[0].format == "vampire":
+        if part is not None:
+            raise ProfileFormatError(f"{path}: a VAMPIRE file has a left and a right side; choose with side=, not part=")
+        s = side or "right"
+        raw = next(r for r in raws if r.side is not None and r.side.value == s)
+        return raw, f"VAMPIRE file with both sides: the {s} side read ({'default' if side is None else 'side=' + s})"
+    n = 1 if part is None else int(part)
+    if not 1 <= n <= len(raws):
+        raise ProfileFormatError(f"{path}: part {part} does not exist; the file has parts 1..{len(raws)}")
+    note = (f"multi-part file with {len(raws)} parts: part {n} read"
+            + (" (the default, the first part; read_profiles reads all)" if part is None else ""))
+    return raws[n - 1], note
+
+
+def _read(path, *, kind=None, fmt=None, side=None, units=None, y_direction=None, z_direction=None, align=True,
+          smoothing=None, part=None, drop_duplicates=False, repair=True) -> tuple[Profile, Orientation]:
+    path = Path(path)
+    raws = read_raw(path, fmt=fmt)
+    raw, note = _pick_part(raws, side=side, part=part, path=path)
+    if note:
+        raw.steps.insert(1, note)
+    vampire_side = raws[0].format == "vampire"
+    return build_profile(raw, kind=kind, side=None if vampire_side else side, units=units, y_direction=y_direction,
+                         z_direction=z_direction, align=align, smoothing=smoothing, drop_duplicates=drop_duplicates,
+                         repair=repair)
+
+
+def read_profile(
+    path,
+    *,
+    kind: str | None = None,
+    fmt: str | None = None,
+    side: str | None = None,
+    units: str | None = None,
+    y_direction: str | None = None,
+    z_direction: str | None = None,
+    align: bool = True,
+    smoothing: float | None = None,
+    part: int | None = None,
+    drop_duplicates: bool = False,
+    repair: bool = True,
+) -> Profile:
+    """Read a wheel or rail profile file into a canonical, aligned :class:`Profile`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    kind : {"wheel", "rail"} or None
+        None detects it (file declaration, shape, extension).  Given, it overrides the
+        extension and a weak shape guess; it must not contradict the file's own
+        declaration or a flange in the data (``ProfileKindError``).
+    fmt : {"csv", "miniprof", "simpack", "kpf", "vampire"} or None
+        None chooses by content and extension.
+    side : {"right", "left"} or None
+        Where the profile is used; None takes the file's declaration (MiniProf ``Side=``,
+        CSV header), else ``"right"``.  For a VAMPIRE file it selects the side to read.
+    units : {"mm", "m"} or None
+        Units of the file's numbers; None uses the file's declaration, else millimetres
+        when the points span 5-500 (``UnitError`` when they would fit only as metres).
+    y_direction : {"field", "track"} or None
+        Direction of the file's lateral axis; None detects it.
+    z_direction : {"down", "up"} or None
+        Direction of the file's vertical axis; None detects it.
+    align : bool
+        Align to the canonical origin (wheel: flange back at -70 when measured, z(0) = 0;
+        rail: top at z = 0, head centre / gauge point; see :mod:`wrprofile.convention`).
+    smoothing : float or None
+        Smoothing-spline parameter; None chooses it by GCV (measured data).
+    part : int or None
+        Part of a multi-part ``.mpt`` file (1-based); None reads the first.
+    drop_duplicates : bool
+        Drop points repeating the previous one (closer than 1e-6 mm) instead of failing.
+    repair : bool
+        Remove up to three isolated stitch points where the point list turns back on
+        itself (:func:`wrprofile.convention.repair_stitches`, reported); False fails on
+        them instead (``ProfileError``).
+
+    Returns
+    -------
+    Profile
+        With every conversion and decision in ``provenance.steps``.
+
+    Raises
+    ------
+    ProfileFormatError, ProfileError, UnitError, ConventionError, ProfileKindError
+    """
+    return _read(path, kind=kind, fmt=fmt, side=side, units=units, y_direction=y_direction, z_direction=z_direction,
+                 align=align, smoothing=smoothing, part=part, drop_duplicates=drop_duplicates, repair=repair)[0]
+
+
+def read_profiles(
+    path,
+    *,
+    kind: str | None = None,
+    fmt: str | None = None,
+    units: str | None = None,
+    y_direction: str | None = None,
+    z_direction: str | None = None,
+    align: bool = True,
+    smoothing: float | None = None,
+    drop_duplicates: bool = False,
+    repair: bool = True,
+) -> list[Profile]:
+    """Every profile of a file: the parts of a ``.mpt`` file, both sides of a VAMPIRE file
+    (``[left, right]``), or the one profile of any other file.  Options as :func:`read_profile`."""
+    raws = read_raw(path, fmt=fmt)
+    out = []
+    for i, raw in enumerate(raws, start=1):
+        if len(raws) > 1 and raw.format != "vampire":
+            raw.steps.insert(1, f"multi-part file with {len(raws)} parts: part {i}")
+        out.append(build_profile(raw, kind=kind, units=units, y_direction=y_direction, z_direction=z_direction,
+                                 align=align, smoothing=smoothing, drop_duplicates=drop_duplicates,
+                                 repair=repair)[0])
+    return out
+
+
+def load_profile(spec: str, *, kind: str | None = None, side: str = "right", **options) -> Profile:
+    """A standard profile by name, or a profile file.
+
+    Parameters
+    ----------
+    spec : str
+        A standard name (``wrprofile.standards.STANDARD_NAMES``, aliases such as ``UIC60``)
+        or a file path.  An existing file wins over a name.
+    kind : {"wheel", "rail"} or None
+        The kind expected.  A profile of the other kind raises ``ProfileKindError``
+        naming why it is the other kind; for a file whose kind only a weak shape
+        guess suggested, the expected kind is used instead (recorded).
+    side : {"right", "left"}
+        Where the profile is used.
+    **options
+        :func:`read_profile` options, for files only.
+
+    Raises
+    ------
+    ProfileKindError, ProfileError and the errors of :func:`read_profile`
+    """
+    kind = check_kind(kind)
+    path = Path(str(spec))
+    if path.is_file():
+        try:
+            profile, o = _read(path, kind=None, side=side, **options)
+        except ProfileKindError:
+            if kind is None:
+                raise
+            # the kind could not be detected: read it as the kind expected (recorded as an option)
+            return _read(path, kind=kind, side=side, **options)[0]
+        if kind is not None and profile.kind != kind:
+            if o.kind_source == "shape-weak":
+                return _read(path, kind=kind, side=side, **options)[0]
+            raise ProfileKindError(
+                f"a {profile.kind} given where a {kind} is expected: {spec} looks like a {profile.kind} because "
+                f"{o.kind_reason}"
+            )
+        return profile
+    from wrprofile import standards
+
+    try:
+        name = standards.canonical_name(str(spec))
+    except ProfileError:
+        looks_like_path = path.suffix != "" or "/" in str(spec) or "\\" in str(spec)
+        what = f"no such file: {spec}" if looks_like_path else f"{spec!r} is neither a file nor a standard profile"
+        raise ProfileError(f"{what} (standard profiles: {', '.join(standards.STANDARD_NAMES)})") from None
+    bad = [k for k, v in options.items() if k not in ("align", "smoothing") and v not in (None, False)]
+    if bad:
+        raise ProfileError(
+            f"{spec} is a standard profile; the reading options {', '.join(sorted(bad))} apply to files only"
+        )
+    profile = standards.standard_profile(str(spec), side=side)
+    if kind is not None and profile.kind != kind:
+        raise ProfileKindError(
+            f"a {profile.kind} given where a {kind} is expected: {spec} is the standard {profile.kind} profile "
+            f"{profile.name}"
+        )
+    return profile

@@ -1,0 +1,264 @@
+"""SIMPACK profile files: ``.prw`` (wheel), ``.prr`` (rail) (``profiles.md`` §5.2).
+
+Sections ``header.begin … header.end`` (``version``, ``type`` = 0 rail / 1 wheel) and
+``spline.begin … spline.end`` with processing options and ``point.begin … point.end``
+(rows ``y z [weight]``).  ``!`` starts a comment; a point row starting with ``%`` is
+masked (CONTACT's reader skips it because it does not parse).
+
+The spline options are applied in the documented order (eve70a/CONTACT
+``matlab/read_simpack.m``), each recorded when it changes anything:
+
+1. ``point.dist.min`` — drop points whose ``|Δy|`` to the last kept point is not larger;
+2. ``shift.y``, ``shift.z``;
+3. ``rotate`` (angle in ``units.ang.f`` per rad): ``y' = y cos a - z sin a``,
+   ``z' = y sin a + z cos a``;
+4. ``bound.y.min/max`` — drop points outside (only when min < max);
+5. ``bound.z.min/max`` — clip ``z`` (only when min < max);
+6. ``mirror.y = 1`` — ``y -> -y``;  7. ``mirror.z = 1`` — ``z -> -z``;
+8. ``inversion = 1`` — reverse the point order;
+9. ``units.len.f`` — user length units per metre: ``mm = 1000 * value / units.len.f``.
+
+After these, the SIMPACK frame is the canonical one (``z`` down for wheels and rails, ``y``
+towards the field side); the shape test checks it.  ``approx.smooth = 0`` asks for an
+interpolating spline and is honoured (``smoothing=0``, recorded; ``smoothing=`` overrides
+it); a non-zero value is on SIMPACK's own smoothing scale and is not used (GCV instead).
+
+Writing (:func:`format_simpack`): canonical points, all options neutral,
+``units.len.f = 1000``; ``approx.smooth = 0`` for interpolated (analytic) profiles, left
+out for smoothed ones so that reading the file back smooths it the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from wrprofile.convention import Hint
+from wrprofile.errors import ProfileFormatError
+from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.profile import Profile
+
+__all__ = ["parse_simpack_text", "format_simpack", "apply_spline_options", "looks_like_simpack"]
+
+
+def looks_like_simpack(text: str) -> bool:
+    """True when the text has SIMPACK ``header``/``spline``/``point`` sections."""
+    starts = {ln.split("!", 1)[0].strip() for ln in text.splitlines()}
+    return ("spline.begin" in starts or "header.begin" in starts) and "point.begin" in starts
+
+
+def _value(v: str):
+    v = v.strip()
+    if len(v) >= 2 and v[0] == v[-1] and v[0] in "'\"":
+        return v[1:-1]
+    try:
+        return float(v)
+    except ValueError:
+        return v
+
+
+def parse_simpack_text(text: str, path: Path) -> RawProfile:
+    """Parse a SIMPACK profile and apply its spline options.
+
+    Raises
+    ------
+    ProfileFormatError
+    """
+    header: dict = {}
+    spline: dict = {}
+    rows: list[list[float]] = []
+    masked = 0
+    section: list[str] = []
+    for lineno, ln in enumerate(text.splitlines(), start=1):
+        raw = ln.strip()
+        if "point" in section and raw.startswith("%"):
+            masked += 1
+            continue
+        s = raw.split("!", 1)[0].strip()
+        if not s:
+            continue
+        if s.endswith(".begin"):
+            section.append(s[: -len(".begin")].strip())
+            continue
+        if s.endswith(".end"):
+            name = s[: -len(".end")].strip()
+            if not section or section[-1] != name:
+                raise ProfileFormatError(f"{path}: line {lineno}: '{s}' does not close an open section")
+            section.pop()
+            continue
+        if section and section[-1] == "point":
+            nums = split_numbers(s)
+            if nums is None or len(nums) < 2:
+                raise ProfileFormatError(f"{path}: line {lineno} in point.begin…point.end is not 'y z [weight]': {s[:60]!r}")
+            rows.append(nums[:3])
+            continue
+        if "=" in s:
+            k, _, v = s.partition("=")
+            target = header if section and section[-1] == "header" else spline
+            target[k.strip()] = _value(v)
+            continue
+        raise ProfileFormatError(f"{path}: line {lineno} is neither 'key = value' nor a point row: {s[:60]!r}")
+    if section:
+        raise ProfileFormatError(f"{path}: section {section[-1]}.begin is never closed")
+    if not rows:
+        raise ProfileFormatError(f"{path}: no points between point.begin and point.end")
+    pts = np.array([r + [1.0] * (3 - len(r)) for r in rows], dtype=float)
+    steps = [f"read SIMPACK profile: {len(rows)} points" + (f", {masked} rows masked with '%' skipped" if masked else "")]
+    y, z, w, opt_steps, factor = apply_spline_options(pts[:, 0], pts[:, 1], pts[:, 2], spline)
+    steps += opt_steps
+    kind = []
+    typ = header.get("type")
+    if isinstance(typ, float) and typ in (0.0, 1.0):
+        k = "wheel" if typ == 1.0 else "rail"
+        kind.append(Hint(k, "file", f"the SIMPACK header type = {int(typ)}"))
+    elif typ is not None:
+        raise ProfileFormatError(f"{path}: SIMPACK header type = {typ!r}; expected 0 (rail) or 1 (wheel)")
+    ext = path.suffix.lower()
+    if ext in (".prw", ".prr"):
+        kind.append(Hint("wheel" if ext == ".prw" else "rail", "extension", f"the SIMPACK extension {ext}"))
+    smoothing, why = None, ""
+    sm = spline.get("approx.smooth")
+    if isinstance(sm, float) and sm == 0.0:
+        smoothing, why = 0.0, "SIMPACK approx.smooth = 0: the file asks for interpolation, no smoothing"
+    elif sm is not None:
+        steps.append(f"approx.smooth = {sm} not used (SIMPACK's own smoothing scale); the strength is chosen by GCV")
+    if np.any(w != 1.0):
+        steps.append("point weights of the file ignored")
+    units = None
+    if factor is not None:
+        units = Hint(repr(factor), "file", f"SIMPACK units.len.f = {spline['units.len.f']:g} per metre")
+    fmt_y = Hint("field", "format", "the SIMPACK frame after its options (+y field side)")
+    fmt_z = Hint("down", "format", "the SIMPACK frame (z down for wheels and rails)")
+    comment = spline.get("comment", "")
+    return RawProfile(
+        name=path.stem,
+        file=str(path),
+        format="simpack",
+        layout="SIMPACK spline file",
+        u=y,
+        v=z,
+        axes=("y", "z"),
+        kind=kind,
+        format_y={"wheel": fmt_y, "rail": fmt_y},
+        format_z={"wheel": fmt_z, "rail": fmt_z},
+        units=units,
+        steps=steps,
+        source=str(comment),
+        metadata={"header": header, "spline": spline},
+        smoothing=smoothing,
+        smoothing_reason=why,
+    )
+
+
+def _num(opts: dict, key: str, default=None):
+    v = opts.get(key, default)
+    if v is None:
+        return None
+    if not isinstance(v, float):
+        raise ProfileFormatError(f"SIMPACK option {key} = {v!r} is not a number")
+    return v
+
+
+def apply_spline_options(y, z, w, opts: dict):
+    """Apply SIMPACK spline options in the documented order (module docstring).
+
+    Returns
+    -------
+    y, z, w : numpy.ndarray
+        Processed points, still in the file's length units.
+    steps : list of str
+        One sentence per option that changed anything.
+    factor : float or None
+        Multiply by this to get millimetres (from ``units.len.f``), None when absent.
+    """
+    y, z, w = (np.array(a, dtype=float) for a in (y, z, w))
+    steps: list[str] = []
+    dmin = _num(opts, "point.dist.min")
+    if dmin is not None and dmin >= 1e-12:
+        keep = [0]
+        for i in range(1, y.size):
+            if abs(y[keep[-1]] - y[i]) > dmin:
+                keep.append(i)
+        if len(keep) < y.size:
+            steps.append(f"SIMPACK point.dist.min = {dmin:g}: {y.size - len(keep)} points closer than that in y removed")
+        y, z, w = y[keep], z[keep], w[keep]
+    sy, sz = _num(opts, "shift.y", 0.0), _num(opts, "shift.z", 0.0)
+    if sy or sz:
+        y, z = y + sy, z + sz
+        steps.append(f"SIMPACK shift.y = {sy:g}, shift.z = {sz:g} applied")
+    rot = _num(opts, "rotate", 0.0)
+    if rot:
+        angf = _num(opts, "units.ang.f", 1.0) or 1.0
+        a = rot / angf
+        c, s = math.cos(a), math.sin(a)
+        y, z = y * c - z * s, y * s + z * c
+        steps.append(f"SIMPACK rotate = {rot:g} ({a:.9g} rad) applied about the origin")
+    ylo, yhi = _num(opts, "bound.y.min"), _num(opts, "bound.y.max")
+    if ylo is not None and yhi is not None and ylo < yhi:
+        keep = (y >= ylo) & (y <= yhi)
+        if not keep.all():
+            steps.append(f"SIMPACK bound.y = [{ylo:g}, {yhi:g}]: {int((~keep).sum())} points outside removed")
+        y, z, w = y[keep], z[keep], w[keep]
+    zlo, zhi = _num(opts, "bound.z.min"), _num(opts, "bound.z.max")
+    if zlo is not None and zhi is not None and zlo < zhi:
+        clipped = (z < zlo) | (z > zhi)
+        if clipped.any():
+            steps.append(f"SIMPACK bound.z = [{zlo:g}, {zhi:g}]: {int(clipped.sum())} z values clipped")
+        z = np.clip(z, zlo, zhi)
+    if _num(opts, "mirror.y", 0.0) == 1.0:
+        y = -y
+        steps.append("SIMPACK mirror.y = 1: y -> -y")
+    if _num(opts, "mirror.z", 0.0) == 1.0:
+        z = -z
+        steps.append("SIMPACK mirror.z = 1: z -> -z")
+    if _num(opts, "inversion", 0.0) == 1.0:
+        y, z, w = y[::-1], z[::-1], w[::-1]
+        steps.append("SIMPACK inversion = 1: point order reversed")
+    f = _num(opts, "units.len.f")
+    factor = None
+    if f is not None:
+        if not (f > 0 and math.isfinite(f)):
+            raise ProfileFormatError(f"SIMPACK units.len.f = {f!r} must be a positive number (1000 = mm)")
+        factor = 1000.0 / f
+    return y, z, w, steps, factor
+
+
+def format_simpack(profile: Profile, file_name: str) -> str:
+    """SIMPACK text of a canonical profile (options neutral, ``units.len.f = 1000``)."""
+    typ = 1 if profile.kind == "wheel" else 0
+    interpolated = profile.analytic or profile.smoothing == 0
+    comment = f"{profile.name}: {profile.provenance.source}".replace("'", "`").replace("\n", " ")
+    lines = [
+        "! SIMPACK rail-wheel profile written by wrprofile (canonical frame: +y field side, +z down, mm)",
+        f"! File Name : {file_name}",
+    ]
+    lines += [f"! step: {s}" for s in profile.provenance.steps]
+    lines += [
+        "header.begin",
+        "  version = 1",
+        f"  type    = {typ}                 ! 0=rail profile, 1=wheel profile",
+        "header.end",
+        "spline.begin",
+        "  approx.smooth  = 0.0" if interpolated else
+        "! approx.smooth not written: wrprofile smooths these points by GCV (SIMPACK's own scale is unknown)",
+        f"  comment        = '{comment}'",
+        "  point.dist.min = 0.0",
+        "  shift.y        = 0.0",
+        "  shift.z        = 0.0",
+        "  rotate         = 0.0",
+        "  bound.y.min    = 1.0",
+        "  bound.y.max    = 0.0",
+        "  bound.z.min    = 1.0",
+        "  bound.z.max    = 0.0",
+        "  mirror.y       = 0",
+        "  mirror.z       = 0",
+        "  inversion      = 0",
+        "  units.len.f    = 1000.0          ! values in mm",
+        "  units.ang.f    = 1.0",
+        "  point.begin",
+    ]
+    lines += [f"    {a:.10f}  {b:.10f}" for a, b in zip(profile.y, profile.z)]
+    lines += ["  point.end", "spline.end", ""]
+    return "\n".join(lines)

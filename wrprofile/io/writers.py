@@ -1,0 +1,95 @@
+"""Writing profiles: canonical CSV, SIMPACK, GENSYS KPF, MiniProf keyword layout.
+
+:func:`write_profile` chooses the format from ``fmt`` or the extension (``.csv``;
+``.prw``/``.prr`` SIMPACK; ``.wheel``/``.rail`` KPF; ``.whl``/``.ban`` MiniProf) and writes
+atomically (a temporary file in the same folder, then ``os.replace``).  Coordinates are
+written with 10 decimals, so reading the file back gives the same points to 5e-11 mm
+(the round trip is tested to 1e-6 mm for every writer).  Each writer converts from the
+canonical frame to its format's convention (see the format modules).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from wrprofile._atomic import atomic_write_text
+from wrprofile.errors import ProfileFormatError, ProfileKindError
+from wrprofile.io.csvfmt import format_csv
+from wrprofile.io.kpf import format_kpf
+from wrprofile.io.miniprof import format_miniprof
+from wrprofile.io.simpack import format_simpack
+from wrprofile.profile import Profile
+
+__all__ = ["write_profile", "format_profile", "WRITE_FORMATS", "WRITE_EXTENSIONS"]
+
+WriteFormat = Literal["csv", "simpack", "kpf", "miniprof"]
+#: Formats the writers produce.
+WRITE_FORMATS: tuple[str, ...] = ("csv", "simpack", "kpf", "miniprof")
+#: Extension -> (format, kind the extension stands for, or None).
+WRITE_EXTENSIONS: dict[str, tuple[str, str | None]] = {
+    ".csv": ("csv", None),
+    ".prw": ("simpack", "wheel"), ".prr": ("simpack", "rail"),
+    ".wheel": ("kpf", "wheel"), ".rail": ("kpf", "rail"),
+    ".whl": ("miniprof", "wheel"), ".ban": ("miniprof", "rail"),
+}
+_SUGGEST = {("simpack", "wheel"): ".prw", ("simpack", "rail"): ".prr", ("kpf", "wheel"): ".wheel",
+            ("kpf", "rail"): ".rail", ("miniprof", "wheel"): ".whl", ("miniprof", "rail"): ".ban"}
+
+
+def _format_for(path: Path, fmt: str | None, kind: str) -> str:
+    ext = path.suffix.lower()
+    by_ext = WRITE_EXTENSIONS.get(ext)
+    if fmt is not None:
+        f = str(fmt).strip().lower()
+        if f not in WRITE_FORMATS:
+            raise ProfileFormatError(f"unknown output format {fmt!r}; known: {', '.join(WRITE_FORMATS)}")
+    elif by_ext is not None:
+        f = by_ext[0]
+    else:
+        raise ProfileFormatError(
+            f"{path}: cannot tell the output format from the extension {ext or '(none)'}; use one of "
+            f"{', '.join(WRITE_EXTENSIONS)} or pass the format ({', '.join(WRITE_FORMATS)})"
+        )
+    if by_ext is not None and by_ext[0] == f and by_ext[1] is not None and by_ext[1] != kind:
+        raise ProfileKindError(
+            f"{path}: the extension {ext} is for a {by_ext[1]}, but the profile is a {kind}; "
+            f"use {_SUGGEST[(f, kind)]}"
+        )
+    return f
+
+
+def format_profile(profile: Profile, fmt: str, file_name: str = "profile") -> str:
+    """The text of ``profile`` in ``fmt`` (one of :data:`WRITE_FORMATS`)."""
+    if fmt == "csv":
+        return format_csv(profile)
+    if fmt == "simpack":
+        return format_simpack(profile, file_name)
+    if fmt == "kpf":
+        return format_kpf(profile, file_name)
+    if fmt == "miniprof":
+        return format_miniprof(profile, file_name)
+    raise ProfileFormatError(f"unknown output format {fmt!r}; known: {', '.join(WRITE_FORMATS)}")
+
+
+def write_profile(profile: Profile, path, *, fmt: str | None = None) -> Path:
+    """Write ``profile`` to ``path`` atomically; return the path.
+
+    Parameters
+    ----------
+    profile : Profile
+        A canonical profile.
+    path : str or Path
+        Output file; its extension chooses the format unless ``fmt`` is given.
+    fmt : {"csv", "simpack", "kpf", "miniprof"} or None
+
+    Raises
+    ------
+    ProfileFormatError
+        Unknown format or extension.
+    ProfileKindError
+        An extension of the other kind (a wheel written to ``.ban``).
+    """
+    path = Path(path)
+    f = _format_for(path, fmt, profile.kind)
+    return atomic_write_text(path, format_profile(profile, f, path.name))
