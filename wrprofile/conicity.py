@@ -470,8 +470,11 @@ def _reference_closed_form(p: _Pieces, c, a, ym, yp):
     qa = s_top[r.owner] - p.cum[k]
     qa[last] = 0.5 * (yp - r.ya[last]) * (p.value(r.ya[last], kl) + p.value(yp, kl))
     qa[first] = 0.0
+    q_second = -0.5 * (r.yb[first] - ym) * (p.value(ym, kf) + p.value(r.yb[first], kf))
+    multi = last > first
+    qa[first[multi] + 1] = q_second[multi]
     qb = r.ends(qa, np.zeros(a.size))
-    qb[first] = -0.5 * (r.yb[first] - ym) * (p.value(ym, kf) + p.value(r.yb[first], kf))
+    qb[first] = q_second
     qb[last] = 0.0
     tol = 1e-11 * p.scale
     neg = (qa < -tol) | (qb < -tol)

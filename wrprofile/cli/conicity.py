@@ -212,7 +212,7 @@ def _print(s: dict, res) -> None:
             line += f", {s['klingel_frequency_at_reference_hz']:.3f} Hz at {s['speed_kmh']:g} km/h"
         print(line)
     nl = s["nonlinearity_per_mm"]
-    fmt = lambda v: "n/a" if v is None else f"{v:+.4f} 1/mm"  # noqa: E731
+    fmt = lambda v: "n/a" if v is None else f"{round(v, 6) + 0.0:+.4f} 1/mm"  # noqa: E731
     print(f"nonlinearity parameter (slope of tan γe over 2..4 mm): two-point {fmt(nl['two-point'])}, "
           f"regression {fmt(nl['regression'])}")
     if s["jumps_y_mm"]:

@@ -1,0 +1,420 @@
+"""The EN 15302:2008 self-test, the Δr table reader and the ``conicity``/``selftest`` CLI.
+
+The published benchmark (``../shared/data/en15302_2008``) is read in place.  Further
+benchmark folders are built here from cases whose behaviour is derived in the test: cones
+on a circular-crown rail (unequal wheel diameters, different left and right wheels,
+mirrored), and the published wheels recombined (left and right from different cases,
+920/918 mm diameters), whose Δr follows from the symmetric cases because without roll
+each wheel touches its rail independently.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wrprofile.cli import main
+from wrprofile.conicity import equivalent_conicity, max_supported_amplitude
+from wrprofile.errors import ConicityError, OutsideValidityWarning
+from wrprofile.selftest import (
+    END_TO_END_AMPLITUDES,
+    ROUTES,
+    TABULATED_TOLERANCE,
+    profiles_delta_r,
+    read_benchmark,
+    read_delta_r_csv,
+    run_en15302,
+)
+
+JSON_KEYS = {"case", "route", "points_checked", "points_outside_band", "points_in_supplementary_band",
+             "max_abs_error", "passed"}
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+# ----------------------------------------------------------------------------- Δr table reader
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("y_mm,delta_r_mm\n-1,-0.1\n1,0.1\n0,0\n", "not monotone"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n0,0\n0,0\n1,0.1\n", "repeats"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n0,\n1,0.1\n", "NaN"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n0,nan\n1,0.1\n", "NaN"),
+        ("y_mm,delta_r_mm\n-1,0.1\n0,0.2\n1,0.3\n", "never changes sign"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n0,abc\n1,0.1\n", "not a number"),
+        ("y,dr\n-1,-0.1\n0,0\n1,0.1\n", r"column\(s\) y_mm, delta_r_mm missing \(found y, dr\)"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n1,0.1\n", "at least 3"),
+        ("", "empty"),
+    ],
+)
+def test_read_delta_r_csv_bad_input(tmp_path, text, match):
+    with pytest.raises(ConicityError, match=match):
+        read_delta_r_csv(_write(tmp_path / "dr.csv", text))
+
+
+def test_read_delta_r_csv_too_short_for_amplitude(tmp_path):
+    y = np.round(np.arange(-3, 3.01, 0.1), 10)
+    text = "y_mm,delta_r_mm\n" + "".join(f"{v:g},{0.2 * v:g}\n" for v in y)
+    f = read_delta_r_csv(_write(tmp_path / "dr.csv", text), amplitude=3.0)
+    assert max_supported_amplitude(f) == pytest.approx(3.0)
+    with pytest.raises(ConicityError, match=r"supports amplitudes up to 3.000 mm, but 3.5 mm"):
+        read_delta_r_csv(tmp_path / "dr.csv", amplitude=3.5)
+
+
+def test_read_delta_r_csv_decreasing_comments_and_cases(tmp_path):
+    p = _write(tmp_path / "dr.csv", "# a comment\ncase,y_mm,delta_r_mm,note\nA,1,0.2,\nA,0,0,x\nA,-1,-0.2,\nB,-1,-0.4,\nB,0,0,\nB,1,0.4,\n")
+    with pytest.raises(ConicityError, match="several cases"):
+        read_delta_r_csv(p)
+    with pytest.raises(ConicityError, match="no case 'C'"):
+        read_delta_r_csv(p, case="C")
+    f = read_delta_r_csv(p, case="A")
+    np.testing.assert_array_equal(f.y, [-1, 0, 1])
+    assert float(equivalent_conicity(f, 0.5)) == pytest.approx(0.1)
+    assert float(equivalent_conicity(read_delta_r_csv(p, case="B"), 0.5)) == pytest.approx(0.2)
+
+
+# ----------------------------------------------------------------------------- conicity CLI
+def _cone_table(tmp_path, lam=0.15, lo=-8.0, hi=8.0, name="cone.csv"):
+    y = np.round(np.arange(lo, hi + 1e-9, 0.1), 10)
+    return _write(tmp_path / name, "y_mm,delta_r_mm\n" + "".join(f"{v:.10g},{2 * lam * v:.10g}\n" for v in y))
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("y_mm,delta_r_mm\n-1,-0.1\n1,0.1\n0,0\n", "not monotone"),
+        ("y_mm,delta_r_mm\n-1,-0.1\n0,\n1,0.1\n", "NaN"),
+        ("y_mm,delta_r_mm\n-1,0.1\n0,0.2\n1,0.3\n", "never changes sign"),
+    ],
+)
+def test_cli_conicity_bad_table_exits_2(tmp_path, capsys, text, match):
+    p = _write(tmp_path / "dr.csv", text)
+    assert main(["conicity", "--delta-r", str(p)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("wrprofile: error:") and match in err[0]
+
+
+def test_cli_conicity_table_too_short_exits_2(tmp_path, capsys):
+    p = _cone_table(tmp_path, lo=-3, hi=3)
+    assert main(["conicity", "--delta-r", str(p), "--amplitudes=1:6:0.1"]) == 2
+    assert "supports amplitudes up to 3.000 mm" in capsys.readouterr().err
+
+
+def test_cli_conicity_missing_file_and_conflicting_options_exit_2(tmp_path, capsys):
+    assert main(["conicity", "--delta-r", str(tmp_path / "none.csv")]) == 2
+    assert "none.csv" in capsys.readouterr().err
+    p = _cone_table(tmp_path)
+    assert main(["conicity", "--delta-r", str(p), "--wheel", "S1002"]) == 2
+    assert "--wheel cannot be used" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # argparse's own usage error, status 2
+        main(["conicity", "--delta-r", str(p), "--method", "fast"])
+    assert exc.value.code == 2
+    assert "invalid choice: 'fast'" in capsys.readouterr().err
+
+
+def test_cli_conicity_bad_input_as_subprocess_no_traceback(tmp_path):
+    p = _write(tmp_path / "dr.csv", "y_mm,delta_r_mm\n-1,-0.1\n1,0.1\n0,0\n")
+    run = subprocess.run([sys.executable, "-m", "wrprofile", "conicity", "--delta-r", str(p)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2
+    assert "Traceback" not in run.stderr and "not monotone" in run.stderr
+
+
+def test_cli_conicity_csv_output_and_summary(tmp_path, capsys):
+    p = _cone_table(tmp_path, lam=0.15)
+    out = tmp_path / "out.csv"
+    assert main(["conicity", "--delta-r", str(p), "--amplitudes=1:6:0.5", "-o", str(out), "--tg-minus-sr", "6"]) == 0
+    text = capsys.readouterr().out
+    assert "tan γe at the reference amplitude: 0.1500" in text
+    assert "reference amplitude 2.5 mm" in text and "unconfirmed choice: reference amplitude" in text
+    assert "nonlinearity parameter" in text and "two-point +0.0000 1/mm" in text
+    with open(out, newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["amplitude_mm", "tan_gamma_e"]
+    np.testing.assert_allclose([float(r[0]) for r in rows[1:]], np.arange(1, 6.01, 0.5))
+    np.testing.assert_allclose([float(r[1]) for r in rows[1:]], 0.15, atol=1e-9)
+    assert sorted(os.listdir(tmp_path)) == ["cone.csv", "out.csv"]  # no temporary left behind
+
+
+def test_cli_conicity_json_default_amplitudes_warn_beyond_table(tmp_path, capsys):
+    p = _cone_table(tmp_path, lam=0.1, lo=-5, hi=5)
+    with pytest.warns(OutsideValidityWarning, match="not supported"):  # 5.1 ... 8 mm: NaN
+        assert main(["conicity", "--delta-r", str(p), "--json", "--method", "harmonic", "--speed", "100"]) == 0
+    cap = capsys.readouterr()
+    s = json.loads(cap.out)
+    assert s["method"] == "harmonic" and s["n_amplitudes"] == 76
+    assert s["max_supported_amplitude_mm"] == pytest.approx(5.0)
+    assert s["tan_gamma_e_at_reference"] == pytest.approx(0.1)
+    L = 2 * np.pi * np.sqrt(750 * 460 / 0.1)
+    assert s["klingel_wavelength_at_reference_mm"] == pytest.approx(L)
+    assert s["klingel_frequency_at_reference_hz"] == pytest.approx(100 / 3.6 * 1000 / L)
+    assert s["amplitudes_mm"] == [0.5, 8.0]
+
+
+def test_cli_conicity_from_pair_s1002_60e1(capsys):
+    # S1002 on 60E1 at 1:40 (defaults): TG − SR = 1435 − (1360 + 2·32.5) = 10 mm -> 3 mm;
+    # the tread/flange-root jump near |y| = 0.23 mm (methods.md 2.2) is listed.
+    assert main(["conicity", "--json", "--amplitudes=1:6:0.5"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["reference_amplitude_mm"] == 3.0
+    assert "TG - SR = 10.000 mm" in s["reference_amplitude_basis"]
+    jumps = np.array(s["jumps_y_mm"])
+    assert np.any(np.abs(np.abs(jumps) - 0.23) < 0.05)
+    assert 0.05 < s["tan_gamma_e_at_reference"] < 0.4
+
+
+# ----------------------------------------------------------------------------- published benchmark
+def test_selftest_en15302_2008_published_cases(shared_data):
+    res = run_en15302(shared_data / "en15302_2008")
+    assert res.passed, res.format_table()
+    by = {(r.case, r.route): r for r in res.results}
+    assert set(by) == {(c, r) for c in ("E1", "E2", "E3", "E4") for r in ROUTES}
+    for c in ("E1", "E2", "E3", "E4"):
+        tab = by[c, "tabulated"]
+        assert tab.max_abs_error <= 0.001 < TABULATED_TOLERANCE
+        assert tab.points_outside_band == 0 and tab.points_checked >= 59
+        e2e = by[c, "profiles"]
+        assert e2e.points_checked == 51 and e2e.points_outside_band == 0
+        # the supplementary band is used only next to a jump
+        assert e2e.points_in_supplementary_band <= int(e2e.near_jump.sum())
+    # the hard parts: the E2 jump near 3.0 mm and the E3 jump near 2.5 mm are found
+    assert np.any(np.abs(by["E2", "profiles"].jump_y - 2.999) < 0.01)
+    assert np.any(np.abs(by["E3", "profiles"].jump_y - 2.496) < 0.01)
+
+
+def test_cli_selftest_json(shared_data, capsys):
+    assert main(["selftest", "en15302", str(shared_data / "en15302_2008"), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert set(s) == {"passed", "cases"} and s["passed"] is True
+    assert len(s["cases"]) == 8 and all(set(c) == JSON_KEYS for c in s["cases"])
+
+
+def test_cli_selftest_table(shared_data, capsys):
+    assert main(["selftest", "en15302", str(shared_data / "en15302_2008")]) == 0
+    out = capsys.readouterr().out
+    assert "PASSED" in out and "no roll" in out
+    assert sum(line.startswith(("E1", "E2", "E3", "E4")) for line in out.splitlines()) == 8
+
+
+def test_cli_selftest_missing_folder_exits_2(tmp_path, capsys):
+    assert main(["selftest", "en15302", str(tmp_path / "nothing")]) == 2
+    assert "No such benchmark folder" in capsys.readouterr().err
+    (tmp_path / "b").mkdir()
+    _write(tmp_path / "b" / "cases.csv", "case\nX\n")
+    assert main(["selftest", "en15302", str(tmp_path / "b")]) == 2
+    assert "missing" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------------- constructed folders
+RAIL_CROWN = 20.0  # crown radius of the synthetic rail [mm]
+
+
+def _cone_wheel(lam: float) -> np.ndarray:
+    """Canonical wheel (y to the field side, z down) with a conical tread z = −λy and a
+    smooth flange below y = −30; written z up like the benchmark files."""
+    y = np.linspace(-70, 60, 1301)
+    t = np.clip((-30 - y) / 25.0, 0, None)
+    flange = 28 * np.where(t <= 1, 3 * t**2 - 2 * t**3, 1 - 0.6 * (t - 1) ** 2)
+    return np.c_[y, -(-lam * y + flange)]
+
+
+def _crown_rail() -> np.ndarray:
+    """Upright rail head: circular crown of radius RAIL_CROWN, steep sides; z up."""
+    y = np.linspace(-32.5, 32.5, 651)
+    r = RAIL_CROWN
+    z = np.where(np.abs(y) <= 15, y**2 / (2 * r), 15**2 / (2 * r) + 15 / r * (np.abs(y) - 15) + 0.3 * (np.abs(y) - 15) ** 2)
+    return np.c_[y, -z]
+
+
+def _save_xy(path: Path, xy: np.ndarray) -> None:
+    np.savetxt(path, xy, delimiter=",", header="y_mm,z_mm", comments="", fmt="%.9f")
+
+
+def _make_folder(root: Path, cases: list[dict], profiles: dict[str, object]) -> Path:
+    """A benchmark folder: ``cases`` rows with their Δr table (y, d) and reference (a, ref, band...)."""
+    (root / "profiles").mkdir(parents=True)
+    for name, src in profiles.items():
+        if isinstance(src, Path):
+            os.symlink(src, root / "profiles" / name)  # published files: read in place
+        else:
+            _save_xy(root / "profiles" / name, src)
+    with open(root / "cases.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "right_wheel_profile", "left_wheel_profile", "rail_profile", "right_wheel_diameter_mm",
+                    "left_wheel_diameter_mm", "type", "delta_r_grid_y_min_mm", "delta_r_grid_y_max_mm",
+                    "delta_r_grid_step_mm", "n_points"])
+        for c in cases:
+            y = c["y"]
+            w.writerow([c["case"], c["right"], c["left"], c["rail"], c["d_right"], c["d_left"], "constructed",
+                        y[0], y[-1], 0.1, y.size])
+    with open(root / "delta_r.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "y_mm", "delta_r_mm", "note"])
+        for c in cases:
+            for yi, di in zip(c["y"], c["d"]):
+                w.writerow([c["case"], f"{yi:.10g}", f"{di:.12g}", ""])
+    with open(root / "conicity.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "yhat_mm", "tan_gamma_e_ref", "upper", "lower", "upper_supplementary", "lower_supplementary"])
+        for c in cases:
+            ref = np.asarray(c["ref"])
+            half = np.minimum(0.05, 0.5 * ref)
+            sup = c.get("supplementary", half)
+            for a, r, h, s in zip(c["a"], ref, half, np.broadcast_to(sup, ref.shape)):
+                w.writerow([c["case"], f"{a:.3f}", f"{r:.12g}", f"{r + h:.12g}", f"{r - h:.12g}", f"{r + s:.12g}",
+                            f"{r - s:.12g}"])
+    return root
+
+
+GRID = np.round(np.arange(-12, 12 + 1e-9, 0.1), 10)
+AMPS = np.round(np.arange(1.0, 6.0 + 1e-9, 0.1), 10)
+
+
+def _cone_case(name, lam_left, lam_right, d_left, d_right, *, ref_shift=0.0):
+    """Expected behaviour of two cones on the crown rail, without roll (derived here).
+
+    The contact on a circular crown of radius R sits where the rail slope equals the
+    cone's: s = −λR (gauge side of the crown), so the wheel point is u = s − y and
+    r = r0 − λu = r0 + λ²R + λy on the right, mirrored on the left.  Hence
+    Δr(y) = (λR + λL) y + R (λR² − λL²) + (r0R − r0L): a cone of conicity
+    (λL + λR)/2 centred at y_c = −offset/(λR + λL).
+    """
+    k = lam_left + lam_right
+    offset = RAIL_CROWN * (lam_right**2 - lam_left**2) + 0.5 * (d_right - d_left)
+    centre = -offset / k
+    use = (np.abs(centre - AMPS) <= 9.0) & (np.abs(centre + AMPS) <= 9.0)  # on the cones, before flange contact
+    return dict(case=name, right=f"CONE-{int(round(lam_right * 100))}", left=f"CONE-{int(round(lam_left * 100))}",
+                rail="CROWN-R20", d_left=d_left, d_right=d_right, y=GRID, d=k * GRID + offset, a=AMPS[use],
+                ref=np.full(use.sum(), 0.5 * k + ref_shift), centre=centre)
+
+
+def _cone_folder(root: Path, cases):
+    profiles = {"rail_R20.csv": _crown_rail()}
+    for lam in (0.15, 0.2, 0.25):
+        profiles[f"wheel_{int(round(lam * 100))}.csv"] = _cone_wheel(lam)
+    return _make_folder(root, cases, profiles)
+
+
+def test_selftest_constructed_cones_unequal_diameters_and_different_wheels(tmp_path):
+    cases = [
+        _cone_case("C1", 0.2, 0.2, 920, 920),       # symmetric: centre 0
+        _cone_case("C2", 0.2, 0.2, 918, 920),       # 920/918 mm: Δr offset +1 mm, centre −2.5 mm
+        _cone_case("C3", 0.15, 0.25, 920, 920),     # different wheels: offset R(λR² − λL²) = 0.8 mm
+        _cone_case("C4", 0.25, 0.15, 920, 920),     # C3 mirrored: the centre changes sign
+        _cone_case("C5", 0.15, 0.25, 918, 920),     # both: offset 1.8 mm, centre −4.5 mm
+    ]
+    folder = _cone_folder(tmp_path / "cones", cases)
+    res = run_en15302(folder)
+    assert res.passed, res.format_table()
+    by = {(r.case, r.route): r for r in res.results}
+    for c in cases:
+        e2e = by[c["case"], "profiles"]
+        assert e2e.points_checked == c["a"].size > 20
+        assert e2e.max_abs_error < 1e-6
+        assert by[c["case"], "tabulated"].max_abs_error < 1e-9
+        np.testing.assert_allclose(0.5 * (e2e.y_minus + e2e.y_plus), c["centre"], atol=1e-5)
+        # Δr of the contact route equals the derived straight line on the grid
+        np.testing.assert_allclose(e2e.delta_r.delta_r[np.abs(GRID) <= 9], c["d"][np.abs(GRID) <= 9], atol=1e-6)
+    assert cases[1]["centre"] == pytest.approx(-2.5) and cases[4]["centre"] == pytest.approx(-4.5)
+    assert cases[2]["centre"] == pytest.approx(-cases[3]["centre"]) == pytest.approx(-2.0)
+
+
+def test_selftest_constructed_failure_exits_1(tmp_path, capsys):
+    # a reference 0.06 too high lies outside the narrow band ±min(0.05, 0.5·ref) everywhere
+    cases = [_cone_case("C1", 0.2, 0.2, 920, 920, ref_shift=0.06)]
+    folder = _cone_folder(tmp_path / "bad", cases)
+    assert main(["selftest", "en15302", str(folder), "--json"]) == 1
+    s = json.loads(capsys.readouterr().out)
+    assert s["passed"] is False
+    for c in s["cases"]:
+        assert c["passed"] is False and c["points_outside_band"] == c["points_checked"]
+        assert c["max_abs_error"] == pytest.approx(0.06, abs=1e-6)
+
+
+def test_selftest_missing_profile_is_reported_per_case(tmp_path, capsys):
+    cases = [_cone_case("C1", 0.2, 0.2, 920, 920)]
+    folder = _cone_folder(tmp_path / "b", cases)
+    os.remove(folder / "profiles" / "wheel_20.csv")
+    assert main(["selftest", "en15302", str(folder)]) == 1
+    out = capsys.readouterr().out
+    assert "error: C1 profiles" in out and "CONE-20" in out
+    assert any(line.startswith("C1") and "tabulated" in line and "pass" in line for line in out.splitlines())
+
+
+@pytest.fixture(scope="module")
+def published_wheels(shared_data):
+    """Published benchmark wheels and rail, with the Δr of the symmetric cases E1 (A) and E2 (B)."""
+    bench = read_benchmark(shared_data / "en15302_2008")
+    cases = {c.case: c for c in bench.cases}
+    from dataclasses import replace
+
+    from wrprofile.contact import contact_table
+    from wrprofile.selftest import _profiles_setup
+
+    tables = {}
+    for name in ("E1", "E2"):
+        setup = _profiles_setup(bench.folder, cases[name])
+        tables[name] = contact_table(setup, cases[name].shifts, roll=False)
+    return bench, cases, tables, replace
+
+
+def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared_data):
+    # Right wheel R-UIC519-B (E2), left wheel R-UIC519-A (E1), and E2's wheels at 920/918 mm.
+    # Without roll each wheel touches its rail independently, so
+    #   mixed:    Δr(y) = r_right,E2(y) − r_left,E1(y)
+    #   920/918:  Δr(y) = Δr_E2(y) + (460 − 459) mm   (the E6 = E2 + 1 mm relation, methods.md 2.1)
+    # and the expected conicity is that of these Δr functions.
+    bench, cases, tables, replace = published_wheels
+    e1, e2 = tables["E1"], tables["E2"]
+    y = cases["E2"].shifts
+    mixed = e2.r_right - e1.r_left
+    offset_f = e2.delta_r_function().shifted(1.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        from wrprofile.deltar import DeltaRFunction
+
+        ref_mixed = equivalent_conicity(DeltaRFunction(y, mixed), AMPS)
+        ref_offset = equivalent_conicity(offset_f, AMPS)
+    keep_m = np.isfinite(ref_mixed)
+    keep_o = np.isfinite(ref_offset)
+    assert keep_o.sum() >= 10
+    src = shared_data / "en15302_2008" / "profiles"
+    profiles = {n: src / n for n in ("wheel_A.csv", "wheel_B.csv", "rail_A.csv")}
+    rows = [
+        dict(case="MIX", right="R-UIC519-B", left="R-UIC519-A", rail="S-UIC519-A", d_left=920, d_right=920,
+             y=y, d=mixed, a=AMPS[keep_m], ref=ref_mixed[keep_m], supplementary=0.2),
+        dict(case="D918", right="R-UIC519-B", left="R-UIC519-B", rail="S-UIC519-A", d_left=918, d_right=920,
+             y=y, d=e2.delta_r + 1.0, a=AMPS[keep_o], ref=ref_offset[keep_o]),
+    ]
+    folder = _make_folder(tmp_path / "recombined", rows, profiles)
+    res = run_en15302(folder, routes=("profiles",))
+    assert res.passed, res.format_table()
+    mix, d918 = res.results
+    np.testing.assert_allclose(mix.delta_r.delta_r, mixed, atol=1e-9)
+    np.testing.assert_allclose(d918.delta_r.delta_r, e2.delta_r + 1.0, atol=1e-9)
+    np.testing.assert_allclose(d918.delta_r.jump_y, offset_f.jump_y, atol=1e-9)
+    assert d918.max_abs_error < 1e-9
+    # asymmetric turning points: Δr + 1 changes sign at the left jump (−3 mm), so every
+    # oscillation is centred between that jump and 0
+    centre = 0.5 * (d918.y_minus + d918.y_plus)
+    assert np.all((centre > -3.0) & (centre < -1.0))
+    # swapping the wheels would give r_right,E1(y) − r_left,E2(y), another function
+    assert np.max(np.abs((e1.r_right - e2.r_left) - mixed)) > 0.1
+    assert min(END_TO_END_AMPLITUDES) == 1.0
+
+
+def test_profiles_delta_r_is_the_contact_delta_r(published_wheels):
+    bench, cases, tables, _ = published_wheels
+    f = profiles_delta_r(bench.folder, cases["E1"])
+    np.testing.assert_allclose(f.delta_r, tables["E1"].delta_r, atol=1e-12)
