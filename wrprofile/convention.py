@@ -692,12 +692,12 @@ def _resolve_axis(
                 f"declaration. Correct the file, or override with {fix} {shape[0]}"
             )
         note = ""
-        if fmt is not None and fmt.value != shape[0]:
+        if fil is not None:
+            note = f"; as {fil.reason} says"
+        elif fmt is not None and fmt.value != shape[0]:
             note = f"; contrary to {fmt.reason}, which the shape overrules"
         elif fmt is not None:
             note = f"; as {fmt.reason}"
-        elif fil is not None:
-            note = f"; as {fil.reason} says"
         return shape[0], f"{what} points {_dir_words(axis, shape[0])} (from the shape: {shape[1]}{note})"
     for h in (fil, fmt):
         if h is not None:

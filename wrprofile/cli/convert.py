@@ -33,7 +33,7 @@ def register(sub) -> None:
 def run(args) -> int:
     from wrprofile.io import load_profile, write_profile
 
-    profile = load_profile(args.input, kind=args.kind, side=args.side or "right", **read_options(args))
+    profile = load_profile(args.input, kind=args.kind, side=args.side, **read_options(args))
     path = write_profile(profile, args.output, fmt=args.format)
     print(f"{args.input} -> {path}: {profile.kind} {profile.name} ({profile.side}), {profile.n_points} points")
     if not args.quiet:

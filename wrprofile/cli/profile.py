@@ -63,7 +63,7 @@ def load(args):
     """The profile named by ``args.profile`` with the reading options."""
     from wrprofile.io import load_profile
 
-    return load_profile(args.profile, kind=args.kind, side=args.side or "right", **read_options(args))
+    return load_profile(args.profile, kind=args.kind, side=args.side, **read_options(args))
 
 
 def _num(v):

@@ -340,7 +340,7 @@ def read_profiles(
     return out
 
 
-def load_profile(spec: str, *, kind: str | None = None, side: str = "right", **options) -> Profile:
+def load_profile(spec: str, *, kind: str | None = None, side: str | None = "right", **options) -> Profile:
     """A standard profile by name, or a profile file.
 
     Parameters
@@ -352,8 +352,9 @@ def load_profile(spec: str, *, kind: str | None = None, side: str = "right", **o
         The kind expected.  A profile of the other kind raises ``ProfileKindError``
         naming why it is the other kind; for a file whose kind only a weak shape
         guess suggested, the expected kind is used instead (recorded).
-    side : {"right", "left"}
-        Where the profile is used.
+    side : {"right", "left"} or None
+        Where the profile is used; None takes a file's own declaration (MiniProf
+        ``Side=``, CSV header), else right.
     **options
         :func:`read_profile` options, for files only.
 
@@ -392,7 +393,7 @@ def load_profile(spec: str, *, kind: str | None = None, side: str = "right", **o
         raise ProfileError(
             f"{spec} is a standard profile; the reading options {', '.join(sorted(bad))} apply to files only"
         )
-    profile = standards.standard_profile(str(spec), side=side)
+    profile = standards.standard_profile(str(spec), side=side or "right")
     if kind is not None and profile.kind != kind:
         raise ProfileKindError(
             f"a {profile.kind} given where a {kind} is expected: {spec} is the standard {profile.kind} profile "

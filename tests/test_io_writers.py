@@ -1,0 +1,120 @@
+"""Writers: canonical CSV, SIMPACK, GENSYS KPF, MiniProf keyword layout.
+
+A write-then-read round trip gives the same canonical points to 1e-6 mm for every writer
+(``docs/formats.md``): the files carry 10 decimals, and reading re-detects the
+convention and re-aligns, which must leave an aligned profile where it is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wrprofile.errors import ProfileFormatError, ProfileKindError
+from wrprofile.io import read_profile, write_profile
+from wrprofile.io.writers import WRITE_EXTENSIONS
+from wrprofile.standards import standard_profile
+
+WHEEL_EXT = [".csv", ".prw", ".wheel", ".whl"]
+RAIL_EXT = [".csv", ".prr", ".rail", ".ban"]
+
+
+@pytest.fixture(scope="module")
+def measured(shared_data):
+    c = shared_data / "contact"
+    return {
+        "wheel": read_profile(c / "Car7216_0001r.whl"),
+        "rail": read_profile(c / "avg_HR.BAN"),
+        "inclined rail": read_profile(c / "MBench_UIC60_v3.prr"),
+    }
+
+
+def _round_trip(profile, path):
+    write_profile(profile, path)
+    back = read_profile(path)
+    assert back.kind == profile.kind and back.n_points == profile.n_points
+    return max(np.abs(back.y - profile.y).max(), np.abs(back.z - profile.z).max())
+
+
+@pytest.mark.parametrize("ext", WHEEL_EXT)
+def test_round_trip_standard_wheel(tmp_path, ext):
+    assert _round_trip(standard_profile("S1002"), tmp_path / f"s1002{ext}") <= 1e-6
+
+
+@pytest.mark.parametrize("ext", RAIL_EXT)
+def test_round_trip_standard_rail(tmp_path, ext):
+    assert _round_trip(standard_profile("60E1"), tmp_path / f"60e1{ext}") <= 1e-6
+
+
+@pytest.mark.parametrize("which,exts", [("wheel", WHEEL_EXT), ("rail", RAIL_EXT), ("inclined rail", RAIL_EXT)])
+def test_round_trip_measured(tmp_path, measured, which, exts):
+    for ext in exts:
+        assert _round_trip(measured[which], tmp_path / f"m{ext}") <= 1e-6, ext
+
+
+def test_canonical_csv_header_layout_matches_the_standards(tmp_path):
+    f = write_profile(standard_profile("S1002"), tmp_path / "s.csv")
+    lines = f.read_text().splitlines()
+    head = [ln for ln in lines if ln.startswith("#")]
+    assert all(": " in ln for ln in head)
+    keys = [ln[2:].split(":")[0] for ln in head]
+    for k in ("profile", "kind", "side", "source", "convention", "origin", "units", "inclination"):
+        assert k in keys
+    assert lines[len(head)] == "y_mm,z_mm"
+    assert "+y field side, +z down" in f.read_text()
+
+
+def test_miniprof_writer_conventions(tmp_path):
+    """profiles.md §5.1: wheels X = y + 70, Y = z; rails X = -y, Y = -z (Y up, gauge face at +X)."""
+    s = standard_profile("S1002")
+    f = write_profile(s, tmp_path / "s.whl")
+    rows = np.array([r.split() for r in f.read_text().split("\n\n", 1)[1].splitlines()], dtype=float)
+    assert np.allclose(rows[:, 0], s.y + 70, atol=1e-9) and np.allclose(rows[:, 1], s.z, atol=1e-9)
+    assert "ColumnDef=X,Y" in f.read_text()
+    r = standard_profile("60E1")
+    f = write_profile(r, tmp_path / "r.ban")
+    rows = np.array([x.split() for x in f.read_text().split("\n\n", 1)[1].splitlines()], dtype=float)
+    assert np.allclose(rows[:, 0], -r.y, atol=1e-9) and np.allclose(rows[:, 1], -r.z, atol=1e-9)
+
+
+def test_kpf_writer_convention(tmp_path):
+    """profiles.md §5.3: Y towards the track centre, Z down, field side first."""
+    s = standard_profile("S1002")
+    f = write_profile(s, tmp_path / "s.wheel")
+    rows = np.array([r.split() for r in f.read_text().splitlines() if not r.startswith("#")], dtype=float)
+    assert rows[0, 0] == pytest.approx(-60.0, abs=1e-9) and rows[-1, 0] == pytest.approx(70.0, abs=1e-9)
+    assert np.allclose(rows[:, 1], s.z[::-1], atol=1e-9)
+
+
+def test_simpack_writer_header(tmp_path):
+    f = write_profile(standard_profile("60E1"), tmp_path / "r.prr")
+    text = f.read_text()
+    assert "type    = 0" in text and "units.len.f    = 1000.0" in text and "approx.smooth  = 0.0" in text
+
+
+def test_extension_of_the_other_kind_is_refused(tmp_path):
+    with pytest.raises(ProfileKindError, match="use .whl"):
+        write_profile(standard_profile("S1002"), tmp_path / "s.ban")
+    with pytest.raises(ProfileKindError, match="use .prr"):
+        write_profile(standard_profile("60E1"), tmp_path / "r.prw")
+
+
+def test_unknown_extension_and_format(tmp_path):
+    with pytest.raises(ProfileFormatError, match="extension"):
+        write_profile(standard_profile("S1002"), tmp_path / "s.xyz")
+    with pytest.raises(ProfileFormatError, match="csv, simpack, kpf, miniprof"):
+        write_profile(standard_profile("S1002"), tmp_path / "s.csv", fmt="dxf")
+    f = write_profile(standard_profile("S1002"), tmp_path / "s.txt", fmt="simpack")
+    assert read_profile(f, fmt="simpack").kind == "wheel"
+    assert set(WRITE_EXTENSIONS) == {".csv", ".prw", ".prr", ".wheel", ".rail", ".whl", ".ban"}
+
+
+def test_write_is_atomic(tmp_path):
+    target = tmp_path / "s.csv"
+    target.write_text("old content\n")
+    with pytest.raises(ProfileFormatError):
+        write_profile(standard_profile("S1002"), target, fmt="nope")
+    assert target.read_text() == "old content\n"  # untouched by a failed write
+    write_profile(standard_profile("S1002"), target)
+    assert target.read_text().startswith("# profile: S1002")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]  # no temporary file left
