@@ -63,7 +63,7 @@ FLANGE_ANGLE_THRESHOLD = math.radians(45.0)
 
 COARSE_STEP = 1.0  # [mm] wheel-point spacing of the coarse search
 COARSE_MARGIN = 0.05  # [mm] slack on the coarse gap (grid error h^2/(8R): 1 mm at R = 13 mm gives 0.01)
-FINE_STEP = 0.05  # [mm]
+FINE_STEP = 0.1  # [mm]
 MAX_CANDIDATES = 3
 MERGE_DISTANCE = 2.5  # [mm] candidates closer than this on the wheel are one basin
 EDGE_MARGIN = 0.05  # [mm] contact closer than this to the end of the data is "at the edge"
@@ -71,12 +71,13 @@ JUMP_DETECT = 1.0  # [mm] primary wheel contact moving more than this between sh
 JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION cell
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
-ROLL_TOL = 1e-9
+ROLL_TOL = 1e-8
 LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only polish the known candidates (r0 * 1e-4 = 0.05 mm)  # [mm] |δ_R - δ_L| at convergence
-_DENSE = 0.01  # [mm] spacing of the lookup tables
+_DENSE = 0.01  # [mm] spacing of the rail lookup table
+_WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
 _SIDES = ("left", "right")
 _DEBUG = False
-_SEED_STRIDE = 10
+_SEED_STRIDE = 20
 
 
 # ---------------------------------------------------------------------- geometry per side
@@ -118,11 +119,11 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     sign = 1.0 if side == "right" else -1.0
     wheel, rail = setup.wheel(side), setup.rail(side)
     lo, hi = wheel.band
-    n = int(math.floor((hi - lo) / _DENSE)) + 1
-    u_tab = lo + _DENSE * np.arange(n)
+    n = int(math.floor((hi - lo) / _WHEEL_TABLE)) + 1
+    u_tab = lo + _WHEEL_TABLE * np.arange(n)
     sw_tab = wheel.s_at(u_tab)
     _, zw_tab = wheel.curve(sw_tab)
-    step = max(1, int(round(COARSE_STEP / _DENSE)))
+    step = max(1, int(round(COARSE_STEP / _WHEEL_TABLE)))
     u_coarse, zw_coarse = u_tab[::step], zw_tab[::step]
 
     placement = rail_placement(setup, side)
@@ -185,28 +186,38 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     sl = _coarse_slice(sd, y, c, s)
     g = _gap(sd, sd.u_coarse[None, sl], sd.zw_coarse[None, sl], y[:, None], c[:, None], s[:, None])
     n, m = g.shape
-    pad = np.full((n, 1), np.inf)
-    left = np.concatenate((pad, g[:, :-1]), axis=1)
-    right = np.concatenate((g[:, 1:], pad), axis=1)
     finite = np.isfinite(g)
-    local = finite & (g < left) & (g <= right)
-    gmin = np.min(np.where(finite, g, np.inf), axis=1)
+    gmin = np.min(g, axis=1)
     if not np.all(np.isfinite(gmin)):
         i = int(np.flatnonzero(~np.isfinite(gmin))[0])
         raise NoContactError(
             f"{sd.name} wheel {sd.wheel.label} and rail {sd.rail.label} never touch at shift y = {y[i]:.4f} mm: "
             "no rail lies below the wheel; check the gauge, flange-back spacing and rail origin offset"
         )
-    cand = np.where(local & (g <= gmin[:, None] + tolerance + COARSE_MARGIN), g, np.inf)
-    k = min(MAX_CANDIDATES * 2, m)
-    idx = np.argpartition(cand, k - 1, axis=1)[:, :k] if k < m else np.tile(np.arange(m), (n, 1))
-    val = np.take_along_axis(cand, idx, axis=1)
-    order = np.argsort(val, axis=1)
-    idx, val = np.take_along_axis(idx, order, axis=1), np.take_along_axis(val, order, axis=1)
+    # local minima (ends count against +inf outside), within the margin of the row minimum
+    local = np.zeros((n, m), dtype=bool)
+    local[:, 1:-1] = (g[:, 1:-1] < g[:, :-2]) & (g[:, 1:-1] <= g[:, 2:])
+    local[:, 0] = g[:, 0] <= g[:, 1]
+    local[:, -1] = g[:, -1] < g[:, -2]
+    local &= finite & (g <= gmin[:, None] + (tolerance + COARSE_MARGIN))
+    rows, cols = np.nonzero(local)
+    vals = g[rows, cols]
+    # best first within each row; keep at most 2 K per row before merging basins
+    order = np.lexsort((vals, rows))
+    rows, cols, vals = rows[order], cols[order], vals[order]
+    start = np.searchsorted(rows, np.arange(n))
+    rank = np.arange(rows.size) - start[rows]
+    k = 2 * MAX_CANDIDATES
+    sel = rank < k
+    idx = np.zeros((n, k), dtype=np.intp)
+    keep = np.zeros((n, k), dtype=bool)
+    idx[rows[sel], rank[sel]] = cols[sel]
+    keep[rows[sel], rank[sel]] = True
     # merge candidates in the same basin (closer than MERGE_DISTANCE to a better one)
-    keep = np.isfinite(val)
     upos = sd.u_coarse[sl][idx]
-    for j in range(1, idx.shape[1]):
+    for j in range(1, k):
+        if not keep[:, j].any():
+            break
         close = np.zeros(n, dtype=bool)
         for i in range(j):
             close |= keep[:, i] & (np.abs(upos[:, j] - upos[:, i]) < MERGE_DISTANCE)
@@ -215,11 +226,7 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     order = np.argsort(~keep, axis=1, kind="stable")
     idx = np.take_along_axis(idx, order, axis=1)[:, :MAX_CANDIDATES]
     keep = np.take_along_axis(keep, order, axis=1)[:, :MAX_CANDIDATES]
-    # a row whose every local minimum vanished (minimum on the data edge) keeps its argmin
-    none = ~keep[:, 0]
-    if none.any():
-        idx[none, 0] = np.argmin(np.where(finite, g, np.inf), axis=1)[none]
-        keep[none, 0] = True
+    # every row has its global minimum among the local minima (it is one), so keep[:, 0] holds
     return idx + sl.start, keep
 
 
@@ -387,6 +394,10 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
         pa = phi[active]
         f = cur_r.delta - cur_l.delta
         fp = cur_r.ddelta - cur_l.ddelta
+        if it == 0:
+            # first step with the rigid-rotation part of the derivative only (-2 e0): on the
+            # flange the full derivative at the start is far from the secant to the root
+            fp = np.minimum(fp, -(L.e + R.e))
         if it > 0:
             sl.put(active, cur_l)
             sr_.put(active, cur_r)
@@ -403,10 +414,12 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
         fhi[active] = np.where(~up, f, fhi_a)
         side_prev[active] = np.where(up, 1, -1)
         la, ha, fl, fh = lo[active], hi[active], flo[active], fhi[active]
+        rigid = pa + f / (L.e + R.e)  # the step with the rigid-rotation derivative -2 e0
         with np.errstate(invalid="ignore", divide="ignore"):
-            newton = np.where(fp < 0, pa - f / fp, np.nan)
-            falsi = np.where(np.isfinite(fl) & np.isfinite(fh), la - fl * (ha - la) / (fh - fl), 0.5 * (la + ha))
-        stall = np.abs(f) > 0.5 * f_prev[active]
+            newton = np.where(fp < 0, pa - f / fp, rigid)
+            known = np.isfinite(fl) & np.isfinite(fh)
+            falsi = np.where(known, la - fl * (ha - la) / (fh - fl), rigid)
+        stall = known & (np.abs(f) > 0.5 * f_prev[active])
         use_newton = np.isfinite(newton) & (newton > la) & (newton < ha) & ~stall
         new = np.where(use_newton, newton, falsi)
         new = np.where((new > la) & (new < ha), new, 0.5 * (la + ha))
@@ -652,9 +665,8 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     p = st.primary
     sw, sr = st.sw[rows, p], st.sr[rows, p]
     out = {}
-    yw, zw = sd.wheel.curve(sw)
-    dyw, dzw = sd.wheel.curve(sw, 1)
-    yr, zr = sd.rail.curve(sr)
+    yw, zw, dyw, dzw, _, _ = sd.wheel.curve_jet(sw)
+    yr, zr, *_ = sd.rail.curve_jet(sr)
     (wy, wz), _, _ = _wheel_jet(sd, sw, y, c, s)
     gamma = -np.arctan2(dzw, dyw)
     r = sd.r0 + zw
@@ -665,8 +677,8 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     out["rail_contact_y"], out["rail_contact_z"] = yr, zr
     out["track_contact_y"] = wy
     out["track_contact_z"] = wz + st.delta  # wheelset centre moved from z = 0 to z = delta
-    out["wheel_lateral_radius"] = sd.wheel.lateral_radius(yw)
-    out["rail_lateral_radius"] = sd.rail.lateral_radius(yr)
+    out["wheel_lateral_radius"] = sd.wheel.lateral_radius_at_s(sw)
+    out["rail_lateral_radius"] = sd.rail.lateral_radius_at_s(sr)
     out["wheel_longitudinal_radius"] = r / np.cos(gamma)
     # secondary point: the best other candidate
     gap = st.gap.copy()
@@ -677,9 +689,8 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     out["n_contacts"] = 1 + np.sum(np.isfinite(gap) & (gap - st.delta[:, None] <= tolerance), axis=1)
     sw2 = np.where(has, st.sw[rows, q], sw)
     sr2 = np.where(has, st.sr[rows, q], sr)
-    yw2, zw2 = sd.wheel.curve(sw2)
-    dyw2, dzw2 = sd.wheel.curve(sw2, 1)
-    yr2, _ = sd.rail.curve(sr2)
+    yw2, zw2, dyw2, dzw2, _, _ = sd.wheel.curve_jet(sw2)
+    yr2, *_ = sd.rail.curve_jet(sr2)
     g_2 = -np.arctan2(dzw2, dyw2)
     nan = np.where(has, 1.0, np.nan)
     out["secondary_wheel_contact_y"] = yw2 * nan
@@ -687,8 +698,8 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     out["secondary_contact_angle"] = g_2 * nan
     out["secondary_r"] = (sd.r0 + zw2) * nan
     out["secondary_gap"] = np.where(has, g2 - st.delta, np.nan)
-    out["secondary_wheel_lateral_radius"] = sd.wheel.lateral_radius(yw2) * nan
-    out["secondary_rail_lateral_radius"] = sd.rail.lateral_radius(yr2) * nan
+    out["secondary_wheel_lateral_radius"] = sd.wheel.lateral_radius_at_s(sw2) * nan
+    out["secondary_rail_lateral_radius"] = sd.rail.lateral_radius_at_s(sr2) * nan
     out["secondary_wheel_longitudinal_radius"] = (sd.r0 + zw2) / np.cos(g_2) * nan
     return out
 

@@ -389,13 +389,15 @@ class Profile:
             Default :attr:`curvature_window` (0 for analytic or interpolated profiles,
             ``CURVATURE_WINDOW`` = 4 mm for measured ones).
         """
-        s = self.s_at(y)
+        return self.curvature_at_s(self.s_at(y), window=window)
+
+    def curvature_at_s(self, s, *, window: float | None = None) -> np.ndarray:
+        """:meth:`curvature` at arc-length positions ``s`` of the curve [1/mm]."""
         w = self.curvature_window if window is None else float(window)
         if w <= 0:
-            dy, dz = self.curve(s, 1)
-            ddy, ddz = self.curve(s, 2)
+            _, _, dy, dz, ddy, ddz = self.curve_jet(s)
             return (dy * ddz - dz * ddy) / np.hypot(dy, dz) ** 3
-        return _window_curvature(self, s, w)
+        return _window_curvature(self, np.asarray(s, dtype=float), w)
 
     def lateral_radius(self, y, *, window: float | None = None) -> np.ndarray:
         """Signed lateral radius of curvature, convex positive, concave negative [mm].
@@ -404,7 +406,11 @@ class Profile:
         wheel it lies at smaller ``z`` (towards the axle), so convex means
         ``kappa < 0``.  Straight parts give ``inf``.  ``window`` as in :meth:`curvature`.
         """
-        k = self.curvature(y, window=window)
+        return self.lateral_radius_at_s(self.s_at(y), window=window)
+
+    def lateral_radius_at_s(self, s, *, window: float | None = None) -> np.ndarray:
+        """:meth:`lateral_radius` at arc-length positions ``s`` of the curve [mm]."""
+        k = self.curvature_at_s(s, window=window)
         sign = 1.0 if self.kind == "rail" else -1.0
         with np.errstate(divide="ignore"):
             return np.where(k == 0.0, np.inf, sign / k)
