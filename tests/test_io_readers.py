@@ -66,6 +66,8 @@ def test_snx00500_mpt_two_rail_parts_classified_without_alignment(contact):
     assert all("z = -Y" in " ".join(p.provenance.steps) for p in parts)
     first = read_profile(contact / "SNX00500.mpt", align=False)
     assert np.array_equal(first.y, parts[0].y) and "part 1" in " ".join(first.provenance.steps)
+    second = read_profile(contact / "SNX00500.mpt", align=False, part=2)
+    assert np.array_equal(second.y, parts[1].y)
 
 
 @pytest.mark.slow

@@ -860,7 +860,8 @@ def _shifted(profile: Profile, dy: float, dz: float, step: str) -> Profile:
     curve of the shifted profile is the shifted curve.  Reusing it saves the refit.
     """
     if abs(dy) < ALIGN_TOL and abs(dz) < ALIGN_TOL:
-        return replace(profile, provenance=profile.provenance.with_step(step + " - already in place, nothing moved"))
+        return replace(profile, provenance=profile.provenance.with_step(
+            f"{step} (below {ALIGN_TOL:g} mm: already in place, not moved)"))
     out = replace(profile, y=profile.y + dy, z=profile.z + dz, provenance=profile.provenance.with_step(step))
     cache = profile.__dict__
     try:
