@@ -357,16 +357,14 @@ def published_wheels(shared_data):
     """Published benchmark wheels and rail, with the Δr of the symmetric cases E1 (A) and E2 (B)."""
     bench = read_benchmark(shared_data / "en15302_2008")
     cases = {c.case: c for c in bench.cases}
-    from dataclasses import replace
-
     from wrprofile.contact import contact_table
-    from wrprofile.selftest import _profiles_setup
+    from wrprofile.selftest import profiles_setup
 
     tables = {}
     for name in ("E1", "E2"):
-        setup = _profiles_setup(bench.folder, cases[name])
+        setup = profiles_setup(bench.folder, cases[name])
         tables[name] = contact_table(setup, cases[name].shifts, roll=False)
-    return bench, cases, tables, replace
+    return bench, cases, tables
 
 
 def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared_data):
@@ -375,7 +373,7 @@ def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared
     #   mixed:    Δr(y) = r_right,E2(y) − r_left,E1(y)
     #   920/918:  Δr(y) = Δr_E2(y) + (460 − 459) mm   (the E6 = E2 + 1 mm relation, methods.md 2.1)
     # and the expected conicity is that of these Δr functions.
-    bench, cases, tables, replace = published_wheels
+    bench, cases, tables = published_wheels
     e1, e2 = tables["E1"], tables["E2"]
     y = cases["E2"].shifts
     mixed = e2.r_right - e1.r_left
@@ -415,6 +413,6 @@ def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared
 
 
 def test_profiles_delta_r_is_the_contact_delta_r(published_wheels):
-    bench, cases, tables, _ = published_wheels
+    bench, cases, tables = published_wheels
     f = profiles_delta_r(bench.folder, cases["E1"])
     np.testing.assert_allclose(f.delta_r, tables["E1"].delta_r, atol=1e-12)

@@ -1005,8 +1005,7 @@ def conicity_function(
         basis = "TG - SR unknown: 3 mm assumed (the rule's value for TG - SR >= 7 mm)"
     tref, _, ok_ref, _ = _evaluate(p, np.array([ref]), opt)
     _warn_unsupported(p, np.array([ref]), ok_ref, "equivalent conicity at the reference amplitude")
-    nl_opt = _Options(method, integration, 4000, None)
-    nl = _nonlinearity(p, nl_opt)
+    nl = _nonlinearity(p, opt)
     unconfirmed.append(
         "nonlinearity parameter: definition unconfirmed (EN 15302:2021 9.3); both candidates given: "
         "'two-point' (tan ge(4) - tan ge(2))/2 mm and 'regression' slope over 2.0..4.0 mm"

@@ -68,6 +68,10 @@ __all__ = [
     "BenchmarkCase",
     "Benchmark",
     "read_benchmark",
+    "profile_path",
+    "profiles_setup",
+    "profiles_delta_r",
+    "NEAR_JUMP_CELLS",
     "RouteResult",
     "SelftestResult",
     "run_en15302",
@@ -530,7 +534,13 @@ def _tabulated(case: BenchmarkCase) -> RouteResult:
     return _compare(case, "tabulated", f, use, supplementary=False, tolerance=TABULATED_TOLERANCE, notes=notes)
 
 
-def _profiles_setup(folder: Path, case: BenchmarkCase):
+def profiles_setup(folder, case: BenchmarkCase):
+    """The :class:`~wrprofile.assembly.Setup` of a case for the ``"profiles"`` route.
+
+    Wheel and rail profile origins at ±750 mm, rails already inclined, ``r0 = D/2`` per
+    side, the case's right and left wheel profiles (canonical right-hand descriptions,
+    the left one mirrored by the setup).
+    """
     from wrprofile.assembly import Inclination, Setup
     from wrprofile.io import read_profile
 
@@ -554,7 +564,7 @@ def profiles_delta_r(folder, case: BenchmarkCase) -> DeltaRFunction:
     """Δr of a case end to end from its profiles (geometry of the ``"profiles"`` route)."""
     from wrprofile.contact import contact_table
 
-    setup = _profiles_setup(Path(folder), case)
+    setup = profiles_setup(Path(folder), case)
     table = contact_table(setup, case.shifts, roll=False)
     return table.delta_r_function()
 

@@ -170,7 +170,7 @@ def summary(res, *, source: dict, notes=(), speed_kmh=None, delta_r=None, table=
         "method": res.method,
         "amplitudes_mm": [float(res.amplitude[0]), float(res.amplitude[-1])],
         "n_amplitudes": int(res.amplitude.size),
-        "max_supported_amplitude_mm": _num(res.max_amplitude),
+        "max_supported_amplitude_mm": _num(round(res.max_amplitude, 9)),
         "reference_amplitude_mm": res.reference_amplitude,
         "reference_amplitude_basis": res.reference_amplitude_basis,
         "tan_gamma_e_at_reference": _num(res.tan_gamma_e_reference),
