@@ -310,3 +310,11 @@ def test_simpack_z_bounds_clip_and_inactive_bounds_are_ignored():
     y2, z2, _, steps, _ = apply_spline_options(y, z, w, {"bound.y.min": 1.0, "bound.y.max": 0.0,
                                                          "bound.z.min": 1.0, "bound.z.max": 0.0})
     assert np.array_equal(y2, y) and np.array_equal(z2, z) and steps == []
+
+
+def test_csv_semicolons_with_decimal_commas(tmp_path):
+    s = standard_profile("S1002")
+    f = tmp_path / "excel.csv"
+    f.write_text("y;z\n" + "".join(f"{a:.6f};{b:.6f}\n".replace(".", ",") for a, b in zip(s.y[::4], s.z[::4])))
+    p = read_profile(f)
+    assert np.abs(p.y - s.y[::4]).max() < 1e-5 and p.kind == "wheel"

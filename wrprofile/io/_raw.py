@@ -91,7 +91,14 @@ def read_text(path: Path) -> str:
 
 
 def split_numbers(text: str) -> list[float] | None:
-    """The numbers of a data row, or None when a field is not a number."""
+    """The numbers of a data row, or None when a field is not a number.
+
+    Fields are separated by commas, semicolons or blanks; a row with semicolons *and*
+    commas uses decimal commas (``-70,000;9,519``: spreadsheet exports with a European
+    locale).
+    """
+    if ";" in text and "," in text:
+        text = text.replace(",", ".")
     parts = [p for p in NUMBER_SPLIT.split(text.strip()) if p]
     if not parts:
         return None
