@@ -72,6 +72,7 @@ JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
 ROLL_TOL = 1e-8
+STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
 LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only polish the known candidates (r0 * 1e-4 = 0.05 mm)  # [mm] |δ_R - δ_L| at convergence
 _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
@@ -394,7 +395,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
         pa = phi[active]
         f = cur_r.delta - cur_l.delta
         fp = cur_r.ddelta - cur_l.ddelta
-        if it == 0:
+        if it == 0 and phi0 is None:
             # first step with the rigid-rotation part of the derivative only (-2 e0): on the
             # flange the full derivative at the start is far from the secant to the root
             fp = np.minimum(fp, -(L.e + R.e))
@@ -419,7 +420,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
             newton = np.where(fp < 0, pa - f / fp, rigid)
             known = np.isfinite(fl) & np.isfinite(fh)
             falsi = np.where(known, la - fl * (ha - la) / (fh - fl), rigid)
-        stall = known & (np.abs(f) > 0.5 * f_prev[active])
+        stall = known & (np.abs(f) > STALL_RATIO * f_prev[active])
         use_newton = np.isfinite(newton) & (newton > la) & (newton < ha) & ~stall
         new = np.where(use_newton, newton, falsi)
         new = np.where((new > la) & (new < ha), new, 0.5 * (la + ha))

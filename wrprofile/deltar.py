@@ -8,7 +8,8 @@ jumps are kept explicit:
 * between grid points that contain no jump, Δr is linear;
 * in a grid cell ``[y_i, y_{i+1}]`` that contains a jump at ``y_j``, Δr is linear from
   ``(y_i, Δr_i)`` to ``(y_j, Δr_j^-)``, steps to ``Δr_j^+`` and is linear on to
-  ``(y_{i+1}, Δr_{i+1})``.
+  ``(y_{i+1}, Δr_{i+1})``; several jumps in one cell are joined the same way (linear
+  from ``Δr^+`` of one jump to ``Δr^-`` of the next).
 
 With this definition ``S(y) = ∫ Δr dy`` is piecewise quadratic and exact, which the
 reference method of EN 15302 uses (``methods.md`` §3.2).
@@ -43,7 +44,7 @@ class DeltaRFunction:
         Rolling-radius difference ``r_right - r_left`` at ``y`` [mm].
     jump_y : array_like, optional
         Positions of the jumps [mm], each strictly inside a grid cell (not on a grid
-        point) and at most one per cell.
+        point), all distinct.
     jump_before, jump_after : array_like, optional
         Δr just below and just above each jump [mm].
     source : str
@@ -53,7 +54,7 @@ class DeltaRFunction:
     ------
     ConicityError
         Non-finite values, fewer than 3 points, ``y`` not strictly increasing, or
-        jumps not inside distinct grid cells.
+        jumps on grid points, outside the table or repeated.
     """
 
     y: np.ndarray
@@ -92,15 +93,16 @@ class DeltaRFunction:
             if not (np.all(np.isfinite(self.jump_y)) and np.all(np.isfinite(self.jump_before)) and np.all(np.isfinite(self.jump_after))):
                 raise ConicityError(f"Δr table{where}: non-finite jump data")
             cell = np.searchsorted(y, self.jump_y) - 1
-            inside = (cell >= 0) & (cell < y.size - 1) & (self.jump_y > y[np.clip(cell, 0, y.size - 1)])
+            cc = np.clip(cell, 0, y.size - 2)
+            inside = (cell >= 0) & (cell < y.size - 1) & (self.jump_y > y[cc]) & (self.jump_y < y[cc + 1])
             if not inside.all():
                 j = int(np.flatnonzero(~inside)[0])
                 raise ConicityError(
                     f"Δr table{where}: jump at y={self.jump_y[j]} is not strictly inside the table range"
                 )
-            if np.unique(cell).size != n:
-                raise ConicityError(f"Δr table{where}: more than one jump in a grid cell; refine the grid")
             order = np.argsort(self.jump_y)
+            if np.any(np.diff(self.jump_y[order]) <= 0):
+                raise ConicityError(f"Δr table{where}: two jumps at the same position")
             for name in ("jump_y", "jump_before", "jump_after"):
                 object.__setattr__(self, name, _frozen(getattr(self, name)[order]))
 
