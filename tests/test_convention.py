@@ -199,7 +199,9 @@ def test_align_rail_gauge_side_only_uses_nominal_gauge_point(rail60):
     keep = rail60.y < 8.0  # field side stops 1 mm or so below the top (like avg_HR.BAN)
     p = Profile("r", rail60.y[keep] + 3.0, rail60.z[keep], kind="rail", analytic=True)
     a = cv.align_rail(p)
-    g = cv.gauge_side_point(a)
+    from wrprofile.measures import gauge_point
+
+    g = gauge_point(a)
     assert g[0] == pytest.approx(cv.NOMINAL_GAUGE_POINT_Y, abs=1e-6)
     # 60E1 upright: the nominal point is its own gauge point, so the rail lands on itself
     assert np.abs(a.y - rail60.y[keep]).max() < 1e-3

@@ -90,7 +90,6 @@ __all__ = [
     "shape_evidence",
     "orient",
     "flange_back",
-    "gauge_side_point",
     "align_wheel",
     "align_rail",
     "align_profile",
@@ -928,49 +927,6 @@ def align_wheel(profile: Profile, *, flange_back_y: float = FLANGE_BACK_Y) -> Pr
     return _shifted(out, 0.0, dz, zstep)
 
 
-def _gauge_side_point(profile: Profile, z_top: float, s_top: float, depth: float) -> tuple[float, float] | None:
-    """Gauge point from the gauge side alone: smallest ``y`` between the top and the first
-    crossing of ``z = z_top + depth`` going from the top towards the start of the curve.
-
-    Used only when the field side does not reach ``depth`` (MiniProf rail measurements that
-    stop just below the top), where :func:`wrprofile.measures.gauge_point` needs both sides.
-    Same definition as there (``methods.md`` §1.3).
-    """
-    from scipy.optimize import brentq
-
-    s, y, z = _dense(profile)
-    i_top = int(np.argmin(np.abs(s - s_top)))
-    z_lim = z_top + depth
-    deep = np.flatnonzero(z[: i_top + 1] >= z_lim)
-    if deep.size == 0:
-        return None
-    i_d = int(deep[-1])
-    if i_d >= i_top:
-        return float(y[i_d]), z_lim
-    s_d = brentq(lambda t: float(profile.curve(t)[1]) - z_lim, s[i_d], s[i_d + 1], xtol=1e-12)
-    y_d = float(profile.curve(s_d)[0])
-    k = i_d + 1 + int(np.argmin(y[i_d + 1 : i_top + 1]))
-    yk, zk = _refine_min_y(profile, s, k)
-    return (y_d, z_lim) if y_d <= yk else (yk, zk)
-
-
-def gauge_side_point(profile: Profile, depth: float = GAUGE_DEPTH) -> tuple[float, float] | None:
-    """Gauge point ``(y, z)`` [mm] of a canonical rail from its gauge side alone, or None.
-
-    The same definition as :func:`wrprofile.measures.gauge_point` (the gauge-face point
-    nearest the track centre between the highest point and ``depth`` below it,
-    ``methods.md`` §1.3), but it does not need the field side to reach ``depth``: a
-    MiniProf rail measurement often stops just below the top on the field side
-    (``avg_HR.BAN``).  None when the gauge side does not reach ``depth`` either.
-    """
-    from wrprofile.measures import highest_point
-
-    ytop, ztop = highest_point(profile)
-    s, y, z = _dense(profile)
-    s_top = float(s[int(np.argmin(np.hypot(y - ytop, z - ztop)))])
-    return _gauge_side_point(profile, ztop, s_top, depth)
-
-
 def _refine_min_y(profile: Profile, s: np.ndarray, k: int) -> tuple[float, float]:
     """Innermost point near dense sample ``k``: bounded minimisation of ``y(s)``."""
     from scipy.optimize import minimize_scalar
@@ -1023,7 +979,10 @@ def align_rail(
                 f"{width:.4f} mm there); the head centre at that depth, y = {centre:.4f}, moved to y = 0 "
                 f"(dy = {dy:+.6f} mm)")
         return _shifted(out, dy, 0.0, step)
-    g = gauge_side_point(out, gauge_depth)
+    try:
+        g = measures.gauge_point(out, depth=gauge_depth)  # needs the gauge side only
+    except ProfileError:
+        g = None
     if g is not None:
         dy = nominal_gauge_point_y - g[0]
         step = (f"lateral: only the gauge side reaches {gauge_depth:g} mm below the top; its gauge point y = {g[0]:.4f} "

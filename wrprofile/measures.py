@@ -406,15 +406,16 @@ def highest_point(profile: Profile) -> tuple[float, float]:
     return sc.point(_top(sc))
 
 
-def _depth_crossings(sc: _Scan, s_top: float, depth: float) -> tuple[float, float]:
+def _depth_crossings(sc: _Scan, s_top: float, depth: float, *, field: bool = True) -> tuple[float, float | None]:
+    """Arc lengths where the gauge (and, with ``field``, the field) side pass ``depth`` below the top."""
     p = sc.profile
     z_lim = sc.point(s_top)[1] + depth
     f = lambda t: float(p.curve(t)[1]) - z_lim
     v = sc.z - z_lim
     i_top = sc.index(s_top)
     sg = sc.crossing(f, v, 0, i_top, last=True)
-    sf = sc.crossing(f, v, i_top, sc.s.size - 1, last=False)
-    if sg is None or sf is None:
+    sf = sc.crossing(f, v, i_top, sc.s.size - 1, last=False) if field else None
+    if sg is None or (field and sf is None):
         side = "gauge" if sg is None else "field"
         raise ProfileError(
             f"{p.label}: the {side} side of the profile does not reach {depth:g} mm below its highest point "
@@ -457,7 +458,9 @@ def gauge_point(profile: Profile, depth: float = GAUGE_DEPTH) -> GaugePoint:
     depth = _positive(depth, "gauge depth")
     sc = _Scan(profile)
     s_top = _top(sc)
-    s_d, _ = _depth_crossings(sc, s_top, depth)
+    # only the gauge side needs to reach the depth (a MiniProf rail often stops higher on
+    # the field side, e.g. CONTACT's avg_HR.BAN)
+    s_d, _ = _depth_crossings(sc, s_top, depth, field=False)
     i_d, i_top = sc.index(s_d), sc.index(s_top)
     s = sc.stationary(0, i_d, i_top, maximum=False)
     if sc.point(s_d)[0] <= sc.point(s)[0]:

@@ -120,14 +120,6 @@ def describe(profile) -> dict:
             except WrProfileError as exc:
                 out[key] = None
                 notes.append(f"{key[:-3].replace('_', ' ')}: {exc}")
-        if out["gauge_point_y_mm"] is None:
-            from wrprofile.convention import gauge_side_point
-
-            g = gauge_side_point(profile, 14.0)
-            if g is not None:
-                out["gauge_point_y_mm"] = g[0]
-                notes.append("gauge point y taken from the gauge side alone (wrprofile.convention.gauge_side_point; "
-                             "the field side does not reach 14 mm below the top)")
         ty, tz = measures.highest_point(profile)
         out["top_y_mm"], out["top_z_mm"] = ty, tz
     out["measure_notes"] = notes
