@@ -351,14 +351,22 @@ def wheel_measures(
     y_qr = flank_point(z_tip - QR_TIP_DISTANCE, "qR")
 
     # flank angle atan2(-z', y') between tip and taping line
-    ang = np.arctan2(-sc.dz, sc.dy)
-    s_ang = sc.extremum(ang, i_tip, i_tl, lambda t: math.atan2(-sc.tangent(t)[1], sc.tangent(t)[0]), maximum=True)
-    dy, dz = sc.tangent(s_ang)
+    window = profile.curvature_window
+    if window > 0:
+        # measured profile: the angle of the flank over the same arc-length window as the
+        # curvature (4 mm), so that measurement waviness (Car7216: ±13° over 1 mm on the
+        # flank, in the points themselves) does not make the maximum
+        s_ang, max_angle = _windowed_max_angle(sc, i_tip, i_tl, window)
+    else:
+        ang = np.arctan2(-sc.dz, sc.dy)
+        s_ang = sc.extremum(ang, i_tip, i_tl, lambda t: math.atan2(-sc.tangent(t)[1], sc.tangent(t)[0]), maximum=True)
+        dy, dz = sc.tangent(s_ang)
+        max_angle = math.atan2(-dz, dy)
     return WheelMeasures(
         flange_height=z_tip - z_tl,
         flange_thickness=y_sd - y_back,
         qr=y_sd - y_qr,
-        max_flange_angle=math.atan2(-dz, dy),
+        max_flange_angle=max_angle,
         flange_tip_y=y_tip,
         flange_tip_z=z_tip,
         flange_back_y=y_back,
@@ -369,6 +377,35 @@ def wheel_measures(
         qr_point_y=y_qr,
         max_flange_angle_y=sc.point(s_ang)[0],
     )
+
+
+def _windowed_max_angle(sc: "_Scan", i0: int, i1: int, window: float) -> tuple[float, float]:
+    """Largest flank angle [rad] of the principal axis of the curve over ``window`` mm of arc.
+
+    For each dense sample between ``i0`` and ``i1`` the samples within ``±window / 2`` are
+    reduced to their principal direction (``θ = ½ atan2(2 c_yz, c_yy - c_zz)``, moving sums),
+    i.e. the orientation of the total-least-squares line through that stretch of flank.
+    Returns the arc length of the maximum and the angle ``atan2(-dz, dy)``.
+    """
+    ds = float(sc.s[1] - sc.s[0])
+    h = max(1, int(round(0.5 * window / ds)))
+    y, z = sc.y, sc.z
+    c = lambda a: np.concatenate(([0.0], np.cumsum(a)))  # noqa: E731
+    cy, cz, cyy, czz, cyz = c(y), c(z), c(y * y), c(z * z), c(y * z)
+    idx = np.arange(max(i0, h), min(i1, y.size - 1 - h) + 1)
+    if idx.size == 0:
+        idx = np.arange(i0, i1 + 1)
+        h = 0
+    lo, hi = idx - h, idx + h + 1
+    n = (hi - lo).astype(float)
+    my, mz = (cy[hi] - cy[lo]) / n, (cz[hi] - cz[lo]) / n
+    vyy = (cyy[hi] - cyy[lo]) / n - my * my
+    vzz = (czz[hi] - czz[lo]) / n - mz * mz
+    vyz = (cyz[hi] - cyz[lo]) / n - my * mz
+    theta = 0.5 * np.arctan2(2.0 * vyz, vyy - vzz)  # direction (cos θ, sin θ), y component >= 0
+    ang = np.arctan2(-np.sin(theta), np.cos(theta))
+    k = int(np.argmax(ang))
+    return float(sc.s[idx[k]]), float(ang[k])
 
 
 def flange_height(profile: Profile, **kwargs) -> float:
