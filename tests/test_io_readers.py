@@ -151,10 +151,15 @@ def test_mbench_uic60_ban_equals_prr(contact):
 def test_circular_profiles_lateral_radius(contact, name, radius, half):
     """CONTACT's circular test profiles: convex lateral radius 100 / 300 mm over the interior.
 
-    The points carry 6 decimals; an interpolating spline (the file's approx.smooth = 0) turns
-    that rounding into a 3.5 % curvature noise at 0.1 mm spacing, so the curvature check uses
-    an explicit smoothing strength lam = 1 (points to curve < 0.003 mm).
+    The points carry 6 decimals; pointwise, an interpolating spline (the file's
+    approx.smooth = 0) turns that rounding into a 3.5 % curvature noise at 0.1 mm spacing.
+    The default curvature of point data is taken over a 4 mm window (Profile.curvature),
+    which meets 0.5 % with the file read as it is; an explicit smoothing does too.
     """
+    p = read_profile(contact / name)
+    y = np.linspace(-half, half, 401)
+    r = p.lateral_radius(y)
+    assert np.abs(r / radius - 1).max() < 0.005
     p = read_profile(contact / name, smoothing=1.0)
     y = np.linspace(-half, half, 401)
     r = p.lateral_radius(y)

@@ -364,9 +364,10 @@ class Profile:
 
     @property
     def curvature_window(self) -> float:
-        """Default window of :meth:`curvature` [mm]: 0 for exact or interpolated data,
-        ``CURVATURE_WINDOW`` for measured (smoothed) data."""
-        return 0.0 if (self.analytic or self.smoothing == 0) else CURVATURE_WINDOW
+        """Default window of :meth:`curvature` [mm]: 0 for analytic profiles (sampled from
+        an exact definition), ``CURVATURE_WINDOW`` for point data from files, smoothed or
+        interpolated (rounding of the digits alone makes pointwise curvature noisy)."""
+        return 0.0 if self.analytic else CURVATURE_WINDOW
 
     def curvature(self, y, *, window: float | None = None) -> np.ndarray:
         """Curvature ``kappa = z'' / (1 + z'^2)^(3/2)`` of the graph ``z(y)`` [1/mm].
@@ -386,8 +387,8 @@ class Profile:
             contact patch of that width sees, insensitive to residual measurement noise
             and single bad points (the quantisation noise of 1e-6 mm in CONTACT's
             ``circ_r100.prw`` alone gives 1-2 % pointwise errors at its 0.1 mm spacing).
-            Default :attr:`curvature_window` (0 for analytic or interpolated profiles,
-            ``CURVATURE_WINDOW`` = 4 mm for measured ones).
+            Default :attr:`curvature_window` (0 for analytic profiles,
+            ``CURVATURE_WINDOW`` = 4 mm for point data from files).
         """
         return self.curvature_at_s(self.s_at(y), window=window)
 
