@@ -108,9 +108,17 @@ def test_cli_hertz_along_pair_writes_csv(capsys, tmp_path):
     y = np.array([float(r["y_mm"]) for r in rows])
     flags = np.array([int(r["flag_right"]) for r in rows])
     p = np.array([float(r["p_max_right_mpa"]) for r in rows])
-    assert np.all(np.isnan(p[flags != 0])) and np.all(np.isfinite(p[flags == 0]))
+    # default: flagged rows keep their Hertz numbers (the flag says why)
+    assert np.all(np.isfinite(p))
     assert (flags & 8)[y >= 7].all()  # flange contact of the right wheel flagged
     assert not list(tmp_path.glob(".hertz.csv.*"))  # atomic write leaves no temporary file
+    # --nan-invalid blanks the flagged rows
+    with pytest.warns(Warning):
+        assert main(["hertz", "--wheel-load", "110400", "--y=-8:8:1", "--nan-invalid", "-o", str(out)]) == 0
+    with out.open() as fh:
+        rows = list(csv.DictReader(fh))
+    p = np.array([float(r["p_max_right_mpa"]) for r in rows])
+    assert np.all(np.isnan(p[flags != 0])) and np.all(np.isfinite(p[flags == 0]))
 
 
 # ----------------------------------------------------------------- curving / klingel

@@ -270,7 +270,7 @@ def _fake_table(**over):
 def test_along_table_flags_and_warns_never_raises():
     table = _fake_table()
     with pytest.warns(OutsideValidityWarning, match="flange"):
-        res = hertz_along_table(table, 100000.0, friction=0.3)
+        res = hertz_along_table(table, 100000.0, friction=0.3, invalid="nan")
     right = res.right
     assert right.flag[0] == 0 and np.isfinite(right.max_pressure[0])
     assert right.flag[1] == HertzFlag.NOT_CONVEX and np.isnan(right.a[1])  # concave tighter than the rail
@@ -346,9 +346,9 @@ def test_along_sweep_s1002_60e1_1_40(s1002_60e1_table):
     """
     table = s1002_60e1_table
     with pytest.warns(OutsideValidityWarning):
-        res = hertz_along_table(table, 110400.0)
+        res = hertz_along_table(table, 110400.0, invalid="nan")
     with pytest.warns(OutsideValidityWarning):
-        kept = hertz_along_table(table, 110400.0, invalid="keep")
+        kept = hertz_along_table(table, 110400.0)  # the default keeps the numbers of flagged rows
     for side in ("left", "right"):
         angle = getattr(table, f"contact_angle_{side}")
         tread = angle < math.radians(10)

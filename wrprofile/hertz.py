@@ -879,7 +879,7 @@ def hertz_along_table(
     flange_threshold: float = DEFAULT_FLANGE_THRESHOLD,
     curvature_tolerance: float = DEFAULT_CURVATURE_TOLERANCE,
     load_sharing: LoadSharing = "full",
-    invalid: InvalidPolicy = "nan",
+    invalid: InvalidPolicy = "keep",
 ) -> HertzTableResult:
     """Hertz contact at every lateral shift of a contact table, both wheels and secondary points.
 
@@ -903,8 +903,9 @@ def hertz_along_table(
       from Hertz's ``B(0) s²`` by more than ``curvature_tolerance`` (relative);
       ``BAD_INPUT`` for non-finite radii; ``NO_CONTACT`` where there is no secondary point.
 
-    Flagged rows are NaN (``invalid="nan"``) or keep their Hertz numbers where they can be
-    computed (``invalid="keep"``); in both cases one :class:`OutsideValidityWarning` lists
+    Flagged rows keep their Hertz numbers where they can be computed (``invalid="keep"``,
+    the default: the flag says why they are outside Hertz's assumptions, and a tread
+    sweep stays a continuous curve) or are set to NaN (``invalid="nan"``); in both cases one :class:`OutsideValidityWarning` lists
     the counts (rows without a secondary point are not warned about).  Never raises for
     a row.
 

@@ -82,8 +82,9 @@ def register(sub) -> None:
                         "quadratic gap (default 0.3, about 10 %% in the patch size)")
     s.add_argument("--load-sharing", choices=LOAD_SHARING, default="full",
                    help="two-point contact: each point carries the full wheel load (default) or half of it")
-    s.add_argument("--keep-invalid", action="store_true",
-                   help="keep the Hertz numbers on flagged rows where they can be computed (default: NaN)")
+    s.add_argument("--nan-invalid", action="store_true",
+                   help="set flagged rows to NaN (default: keep the Hertz numbers where they can be computed; "
+                        "the flag columns say why a row is outside Hertz's assumptions)")
     p.add_argument("-o", "--output", metavar="OUT.csv", help="CSV per shift (pair mode; atomic write; default stdout)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.set_defaults(func=run)
@@ -186,7 +187,7 @@ def _run_pair(args) -> int:
         young_wheel=args.young_wheel, poisson_wheel=pw, young_rail=args.young_rail, poisson_rail=pr,
         method=args.method, friction=args.friction, flange_threshold=math.radians(args.flange_threshold_deg),
         curvature_tolerance=args.curvature_tolerance, load_sharing=args.load_sharing,
-        invalid="keep" if args.keep_invalid else "nan",
+        invalid="nan" if args.nan_invalid else "keep",
     )
     text = _csv_text(res.columns())
     summary = {"n_shifts": int(res.y.size), "method": res.method, "load_sharing": res.load_sharing,
