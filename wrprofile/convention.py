@@ -855,7 +855,7 @@ def _shifted(profile: Profile, dy: float, dz: float, step: str) -> Profile:
     """``profile`` translated by (dy, dz) with ``step`` recorded; the smooth curve is reused.
 
     A smoothing spline commutes with a translation of the data (it reproduces constants,
-    and the GCV choice of the strength depends on the residuals only), so the fitted
+    and the automatic choice of the strength depends on point differences only), so the fitted
     curve of the shifted profile is the shifted curve.  Reusing it saves the refit.
     """
     if abs(dy) < ALIGN_TOL and abs(dz) < ALIGN_TOL:

@@ -18,6 +18,19 @@ from wrprofile.convention import Y_DIRECTIONS, Z_DIRECTIONS
 __all__ = ["register", "run", "add_read_arguments", "read_options", "describe"]
 
 
+def _smoothing(text: str):
+    """``--smoothing``: a non-negative number, or ``gcv``."""
+    if text.strip().lower() == "gcv":
+        return "gcv"
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is neither a number nor 'gcv'") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: the smoothing parameter must be >= 0")
+    return v
+
+
 def add_read_arguments(parser: argparse.ArgumentParser, *, format_flags: tuple[str, ...] = ("--format",)) -> None:
     """The reading options shared by ``profile`` and ``convert`` (``format_flags`` name the input-format option)."""
     g = parser.add_argument_group("reading (detected from the file unless given; see docs/formats.md)")
@@ -34,8 +47,9 @@ def add_read_arguments(parser: argparse.ArgumentParser, *, format_flags: tuple[s
                    help="the file's +z points down or up (default: detected)")
     g.add_argument("--no-align", action="store_true",
                    help="keep the file's origin (no flange-back / tread / rail-top alignment)")
-    g.add_argument("--smoothing", type=float, metavar="LAM",
-                   help="smoothing-spline parameter (default: GCV for measured data, the file's approx.smooth = 0)")
+    g.add_argument("--smoothing", type=_smoothing, metavar="LAM",
+                   help="smoothing-spline parameter lam, 0 to interpolate, or 'gcv' (default: automatic for measured "
+                        "data, the discrepancy principle; a SIMPACK file's approx.smooth = 0 interpolates)")
     g.add_argument("--part", type=int, metavar="N", help="part N of a multi-part .mpt file (default 1)")
     g.add_argument("--drop-duplicates", action="store_true", help="drop repeated points instead of failing")
     g.add_argument("--no-repair", action="store_true",

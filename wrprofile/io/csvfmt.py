@@ -9,7 +9,7 @@ least two numbers separated by commas, semicolons or blanks.  Recognised header 
 (e.g. ``+y field side, +z down``), ``y_direction`` (field/track), ``z_direction``
 (down/up), ``units`` (mm/m), ``origin`` (free text; a text starting with ``flange back``
 puts the file's ``y = 0`` at the flange back of a wheel), ``source``, ``analytic`` (true/false),
-``smoothing`` (``gcv`` or a number), ``inclination`` and any other key (kept as metadata).
+``smoothing`` (``auto``, ``gcv`` or a number), ``inclination`` and any other key (kept as metadata).
 The standard-profile generator (``wrprofile.standards``) writes the same layout; its
 files are read as analytic.
 
@@ -165,11 +165,14 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         analytic = True
     smoothing = None
     sm = h.get("smoothing", "").strip().lower()
-    if sm and sm not in ("gcv", "none", "auto", "automatic"):
+    if sm == "gcv":
+        smoothing = "gcv"
+    elif sm and sm not in ("none", "auto", "automatic"):
         try:
             smoothing = float(sm.split()[0])
         except ValueError:
-            raise ProfileFormatError(f"{path}: header 'smoothing: {h['smoothing']}' must be gcv or a number") from None
+            raise ProfileFormatError(
+                f"{path}: header 'smoothing: {h['smoothing']}' must be auto, gcv or a number") from None
     if header:
         steps.append(f"CSV header: {', '.join(f'{k}: {v[-1]}' for k, v in header.items() if k != 'step')}")
     if "step" in header:
@@ -243,7 +246,8 @@ def format_csv(profile: Profile) -> str:
         ("inclination", inclination),
         ("points", str(profile.n_points)),
         ("analytic", "true" if profile.analytic else "false"),
-        ("smoothing", "gcv" if profile.smoothing is None else repr(float(profile.smoothing))),
+        ("smoothing", "auto" if profile.smoothing is None else
+         ("gcv" if profile.smoothing == "gcv" else repr(float(profile.smoothing)))),
     ]
     if prov.file:
         items.append(("file", prov.file))

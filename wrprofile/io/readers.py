@@ -291,7 +291,9 @@ def read_profile(
         Align to the canonical origin (wheel: flange back at -70 when measured, z(0) = 0;
         rail: top at z = 0, head centre / gauge point; see :mod:`wrprofile.convention`).
     smoothing : float or None
-        Smoothing-spline parameter; None chooses it by GCV (measured data).
+        Smoothing-spline parameter ``lam``; None chooses the strength automatically for
+        measured data (discrepancy principle, :class:`wrprofile.profile.Profile`), ``"gcv"``
+        by generalised cross-validation, ``0`` interpolates.
     part : int or None
         Part of a multi-part ``.mpt`` file (1-based); None reads the first.
     drop_duplicates : bool

@@ -21,7 +21,8 @@ The spline options are applied in the documented order (eve70a/CONTACT
 After these, the SIMPACK frame is the canonical one (``z`` down for wheels and rails, ``y``
 towards the field side); the shape test checks it.  ``approx.smooth = 0`` asks for an
 interpolating spline and is honoured (``smoothing=0``, recorded; ``smoothing=`` overrides
-it); a non-zero value is on SIMPACK's own smoothing scale and is not used (GCV instead).
+it); a non-zero value is on SIMPACK's own smoothing scale and is not used (the automatic
+choice of :class:`wrprofile.profile.Profile` instead).
 
 Writing (:func:`format_simpack`): canonical points, all options neutral,
 ``units.len.f = 1000``; ``approx.smooth = 0`` for interpolated (analytic) profiles, left
@@ -123,7 +124,8 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
     if isinstance(sm, float) and sm == 0.0:
         smoothing, why = 0.0, "SIMPACK approx.smooth = 0: the file asks for interpolation, no smoothing"
     elif sm is not None:
-        steps.append(f"approx.smooth = {sm} not used (SIMPACK's own smoothing scale); the strength is chosen by GCV")
+        steps.append(f"approx.smooth = {sm} not used (SIMPACK's own smoothing scale); the strength is chosen "
+                     "automatically (discrepancy principle)")
     if np.any(w != 1.0):
         steps.append("point weights of the file ignored")
     units = None
@@ -242,7 +244,7 @@ def format_simpack(profile: Profile, file_name: str) -> str:
         "header.end",
         "spline.begin",
         "  approx.smooth  = 0.0" if interpolated else
-        "! approx.smooth not written: wrprofile smooths these points by GCV (SIMPACK's own scale is unknown)",
+        "! approx.smooth not written: wrprofile smooths these points automatically (SIMPACK's own scale is unknown)",
         f"  comment        = '{comment}'",
         "  point.dist.min = 0.0",
         "  shift.y        = 0.0",
