@@ -43,6 +43,7 @@ __all__ = [
     "gauge_point_of",
     "rail_placement",
     "DEFAULTS",
+    "lateral_play",
 ]
 
 #: Nominal values of ``methods.md`` §1.3 [mm].
@@ -374,3 +375,29 @@ def rail_placement(setup: Setup, side: str) -> RailPlacement:
             ) from None
         offset = 0.5 * setup.gauge - gp
     return RailPlacement(setup.inclination.applied_angle, dz, offset, gp, _top_y(levelled))
+
+
+def lateral_play(setup: Setup) -> float:
+    """Lateral play ``TG − SR`` of a wheelset in its track [mm] (``methods.md`` §1.4, §3.6).
+
+    ``TG`` is the distance between the gauge points of the two placed rails (the nominal
+    gauge when the rails are placed by gauge); ``SR = B + Sd_left + Sd_right`` with the
+    flange thicknesses of :func:`wrprofile.measures.flange_thickness`.  It sets the
+    reference amplitude of EN 14363 / the TSIs (:func:`wrprofile.conicity.reference_amplitude`).
+
+    Raises
+    ------
+    SetupError
+        A rail without a gauge point (data ending less than ``h_g`` below the top).
+    """
+    from wrprofile.measures import flange_thickness
+
+    tg = 0.0
+    for side in ("left", "right"):
+        pl = rail_placement(setup, side)
+        if not math.isfinite(pl.gauge_point_y):
+            raise SetupError(f"{side} rail {setup.rail(side).label}: no gauge point {setup.gauge_depth:g} mm below "
+                             "the top, so TG - SR is unknown; give the reference amplitude explicitly")
+        tg += pl.offset + pl.gauge_point_y
+    sr = setup.flange_back + flange_thickness(setup.wheel_left) + flange_thickness(setup.wheel_right)
+    return tg - sr

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from wrprofile.assembly import lateral_play
 from wrprofile.cli._pair import add_pair_arguments, parse_range, table_from_args
 from wrprofile.conicity import (
     METHODS,
@@ -65,24 +66,6 @@ def _num(v):
     return v if math.isfinite(v) else None
 
 
-def tg_minus_sr_of(setup) -> float:
-    """Lateral play ``TG − SR`` [mm] of a pair (``methods.md`` §1.4).
-
-    ``TG`` is the distance between the two gauge points of the placed rails (equal to the
-    nominal gauge when the rails are placed by gauge); ``SR = B + Sd_left + Sd_right``
-    with the flange thicknesses of :func:`wrprofile.measures.flange_thickness`.
-    """
-    from wrprofile.assembly import rail_placement
-    from wrprofile.measures import flange_thickness
-
-    tg = 0.0
-    for side in ("left", "right"):
-        pl = rail_placement(setup, side)
-        tg += pl.offset + pl.gauge_point_y
-    sr = setup.flange_back + flange_thickness(setup.wheel_left) + flange_thickness(setup.wheel_right)
-    return tg - sr
-
-
 def _largest_step(f) -> dict | None:
     """The grid cell with the largest Δr change (where a tabulated jump is smeared)."""
     step = np.abs(np.diff(f.delta_r))
@@ -128,7 +111,7 @@ def run(args) -> int:
         play = args.tg_minus_sr
         if play is None and args.reference_amplitude is None:
             try:
-                play = tg_minus_sr_of(setup)
+                play = lateral_play(setup)
             except WrProfileError as exc:
                 notes.append(f"TG - SR could not be measured ({exc}); 3 mm assumed")
         source = {"setup": setup.describe(), "roll": "solved" if table.roll_used else "none"}
