@@ -598,9 +598,16 @@ class ContactTable:
 
     def delta_r_function(self) -> DeltaRFunction:
         """Δr(y) with the jumps explicit (``methods.md`` §2.2), for the conicity integration."""
-        jy = np.array([j.y for j in self.jumps])
-        jb = np.array([j.delta_r_before for j in self.jumps])
-        ja = np.array([j.delta_r_after for j in self.jumps])
+        # a jump of one wheel changes the roll and may make the other wheel jump at the
+        # same shift: one discontinuity of Δr (the brackets overlap), listed once
+        merged: list = []
+        for j in sorted(self.jumps, key=lambda j: j.y):
+            if merged and abs(j.y - merged[-1].y) <= 2 * JUMP_RESOLUTION:
+                continue
+            merged.append(j)
+        jy = np.array([j.y for j in merged])
+        jb = np.array([j.delta_r_before for j in merged])
+        ja = np.array([j.delta_r_after for j in merged])
         label = "contact table" if self.setup is None else (
             f"contact table {self.setup.wheel_right.name} on {self.setup.rail_right.name}")
         return DeltaRFunction(self.y, self.delta_r, jy, jb, ja, source=label)
