@@ -192,6 +192,16 @@ def _as_pieces(delta_r) -> _Pieces:
     p = _Pieces(delta_r)
     lo = min(float(p.v0.min()), float(p.v1.min()))
     hi = max(float(p.v0.max()), float(p.v1.max()))
+    where = f" ({delta_r.source})" if delta_r.source else ""
+    if lo == 0.0 and hi == 0.0:
+        raise ConicityError(f"Δr{where} is zero everywhere: the wheelset has no restoring rolling-radius difference, "
+                            "so no equivalent conicity exists")
+    if float(p.v1[-1]) < float(p.v0[0]):
+        raise ConicityError(
+            f"Δr{where} falls with y (from {float(p.v0[0]):.6g} mm at y = {float(p.x[0]):g} to {float(p.v1[-1]):.6g} mm "
+            f"at y = {float(p.x[-1]):g}): the convention is Δr = r_right - r_left with y towards the right rail "
+            "(methods.md 1.2); this table looks like r_left - r_right or y mirrored: negate Δr or y"
+        )
     if lo > 0.0 or hi < 0.0:
         where = f" ({delta_r.source})" if delta_r.source else ""
         raise ConicityError(

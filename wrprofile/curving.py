@@ -88,6 +88,23 @@ def _check_outer(outer_rail: str) -> None:
         raise SetupError(f"unknown outer rail {outer_rail!r}; valid: {', '.join(OUTER_RAILS)}")
 
 
+#: Curve radii below this are taken for a unit slip (metres given where mm are expected) [mm].
+MIN_PLAUSIBLE_RADIUS = 10_000.0
+
+
+def _check_radius(R, e0) -> None:
+    """A curve radius must exceed ``e0`` by far; below 10 m it is almost surely metres for mm."""
+    R = np.asarray(R, dtype=float)
+    e0 = np.asarray(e0, dtype=float)
+    if np.any(R <= 10 * e0) or np.any(R < MIN_PLAUSIBLE_RADIUS):
+        bad = float(np.min(R))
+        raise SetupError(
+            f"curve radius {bad:g} mm ({bad / 1000:g} m) is not a plausible track curve (the formulas of methods.md "
+            f"§4 need R >> e0 = {float(np.max(e0)):g} mm; railway curves are 50 m and more): radii are in mm here "
+            "(500 m = 500000), or use --curve-radius-m"
+        )
+
+
 def required_rolling_radius_difference(r0, e0, curve_radius) -> np.ndarray:
     """Rolling-radius difference for pure rolling in a curve, ``Δr_req = 2 r0 e0 / R`` [mm] (``methods.md`` §4).
 
@@ -108,6 +125,7 @@ def required_rolling_radius_difference(r0, e0, curve_radius) -> np.ndarray:
     r0 = _positive("r0", r0, "mm", "nominal rolling radius, e.g. 460")
     e0 = _positive("e0", e0, "mm", "half distance of the contact points, e.g. 750")
     R = _positive("curve radius", curve_radius, "mm", "a curve of 500 m is 500000 mm")
+    _check_radius(R, e0)
     return 2.0 * r0 * e0 / R
 
 

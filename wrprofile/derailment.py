@@ -594,6 +594,12 @@ def screen_yq(
 
     yq = np.abs(Y) / Q if absolute else Y / Q
     mean = moving_mean(s, yq, window)
+    if not np.any(np.isfinite(mean)):
+        step = float(np.max(np.diff(s))) / 1000 if s.size > 1 else float("nan")
+        raise SignalError(
+            f"no {window / 1000:g} m moving-mean window fits the {s.size} samples (largest sample spacing "
+            f"{step:.3g} m): sample the signal more densely than the window, e.g. every 0.1 m or less"
+        )
     i_raw = int(np.argmax(yq))
     i_mean = int(np.nanargmax(mean))
     D = float(mean[i_mean])
