@@ -128,7 +128,28 @@ def test_file_declaration_contradicting_the_flange_is_a_convention_error(s1002):
 def test_flangeless_wheel_without_any_declaration_cannot_be_resolved():
     y, z = _circle_wheel()
     with pytest.raises(ConventionError, match="cannot be resolved"):
-        cv.orient(y, z, kind=[Hint("wheel", "option", "kind")], label="w")
+        cv.orient(y, z, kind=[Hint("wheel", "file", "the CSV header (kind: wheel)")], label="w")
+
+
+def test_review_2_kind_option_does_not_override_a_weak_rail_head(rail60):
+    """A rail head and no flange: the caller's kind option alone cannot make it a wheel.
+
+    Review defect 2: 60E1 points read with kind="wheel" became a "wheel" with Sh 28.7,
+    Sd 0.935 and a flank of 87°.  Only the file (a declaration or a wheel extension) may
+    override the weak shape guess.
+    """
+    for u, v in ((rail60.y, rail60.z), _circle_wheel()):
+        with pytest.raises(ProfileKindError, match=r"a rail given where a wheel is expected: w looks like a rail "
+                                                   r"because its shape has no flange.*declare it in the file"):
+            cv.orient(u, v, kind=[Hint("wheel", "option", "the kind option (wheel)")],
+                      z=[Hint("down", "format", "fmt")], y=[Hint("field", "format", "fmt")], label="w")
+    y, z = _circle_wheel()
+    fmt = dict(z=[Hint("down", "format", "fmt")], y=[Hint("field", "format", "fmt")], label="w")
+    for declared in (Hint("wheel", "file", "SIMPACK type = 1"), Hint("wheel", "extension", "the extension .prw")):
+        o = cv.orient(y, z, kind=[Hint("wheel", "option", "the kind option (wheel)"), declared], **fmt)
+        assert o.kind == "wheel" and o.kind_source == "option"
+    o = cv.orient(rail60.y, rail60.z, kind=[Hint("rail", "option", "the kind option (rail)")], **fmt)
+    assert o.kind == "rail"
 
 
 def test_flangeless_wheel_with_format_convention_is_resolved_and_says_so():

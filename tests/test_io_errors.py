@@ -108,6 +108,14 @@ def _rail_for_wheel(tmp_path):
     return _csv(tmp_path / "rail.csv", r.y[::5], r.z[::5], "# kind: rail\n"), ["--kind", "wheel"]
 
 
+def _rail_points_for_wheel(tmp_path):
+    # review defect 2: 60E1 points without any header, read with --kind wheel
+    r = standard_profile("60E1")
+    f = tmp_path / "rail_points.csv"
+    f.write_text("".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(r.y[::5], r.z[::5])))
+    return f, ["--kind", "wheel"]
+
+
 CASES = [
     ("empty file", _empty, ProfileFormatError, "empty"),
     ("binary garbage", _binary, ProfileFormatError, "binary"),
@@ -122,6 +130,8 @@ CASES = [
     ("mirrored against its header", _mirrored_declared, ConventionError, "mirrored"),
     ("upside down against an option", _upside_down_option, ConventionError, "upside down"),
     ("rail where a wheel is expected", _rail_for_wheel, ProfileKindError, "a rail given where a wheel is expected"),
+    ("undeclared rail points where a wheel is expected", _rail_points_for_wheel, ProfileKindError,
+     "a rail given where a wheel is expected"),
 ]
 
 
@@ -185,3 +195,21 @@ def test_extension_without_its_structure(tmp_path):
 def test_stitch_repair_can_be_refused(shared_data):
     with pytest.raises(ProfileError, match="turns back on itself"):
         read_profile(shared_data / "contact" / "avg_HR.BAN", repair=False)
+
+
+def test_review_2_rail_shape_where_a_wheel_is_expected(tmp_path, capsys, shared_data):
+    """Review defect 2: rails without a kind declaration given as wheels exit 2 with one line.
+
+    ``contact --wheel rail_A.csv`` (EN 15302 rail A, z up) and ``contact --wheel SNX00500.mpt``
+    (MiniProf rail parts) ran to completion with a rail as the wheel.
+    """
+    files = (shared_data / "en15302_2008" / "profiles" / "rail_A.csv", shared_data / "contact" / "SNX00500.mpt")
+    for f in files:
+        assert main(["contact", "--wheel", str(f), "--y=0:1:1"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "Traceback" not in err
+        assert f"a rail given where a wheel is expected: {f} looks like a rail because its shape has no flange" in err
+    f, _ = _rail_points_for_wheel(tmp_path)
+    with pytest.raises(ProfileKindError, match="declare it in the file"):
+        read_profile(f, kind="wheel")
+    assert read_profile(f).kind == "rail"  # the detection itself is unchanged

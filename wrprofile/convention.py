@@ -28,6 +28,12 @@ the shape contradicts is overruled by the shape, and the step says so (MiniProf 
 often re-aligned in the MiniProf software).  With no evidence at all the direction cannot
 be resolved (``ConventionError``, naming the option that settles it).
 
+A rail head without a flange is *weak* evidence of a rail (a flangeless wheel read upside
+down looks the same).  A ``kind="wheel"`` option does not override it: the caller's
+expectation says nothing about the file, so only a file declaration or a wheel extension
+makes such points a wheel; otherwise :class:`~wrprofile.errors.ProfileKindError` ("a rail
+given where a wheel is expected", :func:`kind_mismatch_message`).
+
 Limits: the lateral direction of a **rail** cannot be told from the shape (a rail head is
 nearly symmetric); it comes from an option, the file or the format convention.  A wheel
 without a flange (``circ_r100.prw``) gives no shape evidence either.
@@ -76,6 +82,7 @@ __all__ = [
     "HeadShape",
     "ShapeEvidence",
     "Orientation",
+    "kind_mismatch_message",
     "FlangeBack",
     "check_direction",
     "check_units",
@@ -612,6 +619,23 @@ def _pick(hints: Sequence[Hint], source: str) -> Hint | None:
     return None
 
 
+def kind_mismatch_message(found: str, expected: str, label: str, reason: str, source: str) -> str:
+    """The message of a profile of kind ``found`` given where ``expected`` is expected.
+
+    ``reason`` says why it is a ``found`` (:attr:`Orientation.kind_reason`), ``source`` how the
+    kind was decided (:attr:`Orientation.kind_source`).  For a weak shape guess of a rail the
+    message says how a flangeless wheel is declared, the only case the guess can be wrong.
+    """
+    msg = f"a {found} given where a {expected} is expected: {label} looks like a {found} because {reason}"
+    if source == "shape-weak" and expected == "wheel":
+        msg += (
+            "; a wheel has a flange, and without one only a flangeless wheel read upside down looks like this. "
+            "If it is a flangeless wheel, declare it in the file: '# kind: wheel' in a CSV header, SIMPACK "
+            "type = 1, or a wheel extension (.whl, .prw, .wheel)"
+        )
+    return msg
+
+
 def _resolve_kind(ev: ShapeEvidence, hints: Sequence[Hint], label: str) -> tuple[str, str, str, str]:
     opt, fil, ext = _pick(hints, "option"), _pick(hints, "file"), _pick(hints, "extension")
     ws = ev.wheel_sign
@@ -632,6 +656,10 @@ def _resolve_kind(ev: ShapeEvidence, hints: Sequence[Hint], label: str) -> tuple
             raise ProfileKindError(
                 f"{label}: a {fil.value} given where a {opt.value} is expected: {fil.reason} says {fil.value}"
             )
+        if opt.value == "wheel" and weak is not None and fil is None and not (ext is not None and ext.value == "wheel"):
+            # the caller's expectation is not evidence about the file: only the file (its content or
+            # its name) may override the weak shape guess (docs/formats.md §5.1)
+            raise ProfileKindError(kind_mismatch_message("rail", "wheel", label, f"its shape has {weak}", "shape-weak"))
         agree = f"; the shape agrees ({shape_reason})" if shape_kind else ""
         if ext is not None and ext.value != opt.value:
             agree += f"; overrides {ext.reason}, which says {ext.value}"

@@ -47,6 +47,7 @@ from wrprofile.convention import (
     check_raw_points,
     check_units,
     drop_repeated,
+    kind_mismatch_message,
     orient,
     repair_stitches,
     resolve_units,
@@ -273,8 +274,9 @@ def read_profile(
         The file.
     kind : {"wheel", "rail"} or None
         None detects it (file declaration, shape, extension).  Given, it overrides the
-        extension and a weak shape guess; it must not contradict the file's own
-        declaration or a flange in the data (``ProfileKindError``).
+        extension where the shape cannot tell; it must not contradict the file's own
+        declaration, a flange in the data, or a rail head without a flange unless the
+        file declares a wheel or has a wheel extension (``ProfileKindError``).
     fmt : {"csv", "miniprof", "simpack", "kpf", "vampire"} or None
         None chooses by content and extension.
     side : {"right", "left"} or None
@@ -352,8 +354,10 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
         or a file path.  An existing file wins over a name.
     kind : {"wheel", "rail"} or None
         The kind expected.  A profile of the other kind raises ``ProfileKindError``
-        naming why it is the other kind; for a file whose kind only a weak shape
-        guess suggested, the expected kind is used instead (recorded).
+        naming why it is the other kind, also when only a weak shape guess (a rail head
+        and no flange) made it a rail: only the file itself (a declaration or its
+        extension) can make such points a wheel.  A file whose kind cannot be detected
+        at all is read as the kind expected (recorded as the kind option).
     side : {"right", "left"} or None
         Where the profile is used; None takes a file's own declaration (MiniProf
         ``Side=``, CSV header), else right.
@@ -375,12 +379,9 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
             # the kind could not be detected: read it as the kind expected (recorded as an option)
             return _read(path, kind=kind, side=side, **options)[0]
         if kind is not None and profile.kind != kind:
-            if o.kind_source == "shape-weak":
-                return _read(path, kind=kind, side=side, **options)[0]
-            raise ProfileKindError(
-                f"a {profile.kind} given where a {kind} is expected: {spec} looks like a {profile.kind} because "
-                f"{o.kind_reason}"
-            )
+            # whatever decided the kind (even a weak shape guess): the expectation of the caller is not
+            # evidence about the file (docs/formats.md §5.1)
+            raise ProfileKindError(kind_mismatch_message(profile.kind, kind, str(spec), o.kind_reason, o.kind_source))
         return profile
     from wrprofile import standards
 
