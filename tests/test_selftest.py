@@ -26,16 +26,19 @@ from wrprofile.conicity import equivalent_conicity, max_supported_amplitude
 from wrprofile.errors import ConicityError, OutsideValidityWarning
 from wrprofile.selftest import (
     END_TO_END_AMPLITUDES,
+    PROFILES_MARGIN_MM,
     ROUTES,
+    SIGNIFICANT_JUMP_MM,
     TABULATED_TOLERANCE,
     profiles_delta_r,
+    profiles_shifts,
     read_benchmark,
     read_delta_r_csv,
     run_en15302,
 )
 
-JSON_KEYS = {"case", "route", "points_checked", "points_outside_band", "points_in_supplementary_band",
-             "max_abs_error", "passed"}
+JSON_KEYS = {"case", "route", "points_checked", "points_unsupported", "points_outside_band",
+             "points_in_supplementary_band", "max_abs_error", "passed"}
 
 
 def _write(path: Path, text: str) -> Path:
@@ -325,7 +328,7 @@ def test_selftest_constructed_cones_unequal_diameters_and_different_wheels(tmp_p
         assert by[c["case"], "tabulated"].max_abs_error < 1e-9
         np.testing.assert_allclose(0.5 * (e2e.y_minus + e2e.y_plus), c["centre"], atol=1e-5)
         # Δr of the contact route equals the derived straight line on the grid
-        np.testing.assert_allclose(e2e.delta_r.delta_r[np.abs(GRID) <= 9], c["d"][np.abs(GRID) <= 9], atol=1e-6)
+        np.testing.assert_allclose(e2e.delta_r(GRID[np.abs(GRID) <= 9]), c["d"][np.abs(GRID) <= 9], atol=1e-6)
     assert cases[1]["centre"] == pytest.approx(-2.5) and cases[4]["centre"] == pytest.approx(-4.5)
     assert cases[2]["centre"] == pytest.approx(-cases[3]["centre"]) == pytest.approx(-2.0)
 
@@ -399,9 +402,12 @@ def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared
     res = run_en15302(folder, routes=("profiles",))
     assert res.passed, res.format_table()
     mix, d918 = res.results
-    np.testing.assert_allclose(mix.delta_r.delta_r, mixed, atol=1e-9)
-    np.testing.assert_allclose(d918.delta_r.delta_r, e2.delta_r + 1.0, atol=1e-9)
-    np.testing.assert_allclose(d918.delta_r.jump_y, offset_f.jump_y, atol=1e-9)
+    # the route sweeps the grid ±1.5 mm; on the grid its Δr is the recombined one
+    on_grid = np.abs(mix.delta_r.y) <= y[-1] + 1e-9
+    np.testing.assert_allclose(mix.delta_r.delta_r[on_grid], mixed, atol=1e-9)
+    np.testing.assert_allclose(d918.delta_r.delta_r[on_grid], e2.delta_r + 1.0, atol=1e-9)
+    inner = np.abs(d918.delta_r.jump_y) < y[-1]
+    np.testing.assert_allclose(d918.delta_r.jump_y[inner], offset_f.jump_y, atol=1e-9)
     assert d918.max_abs_error < 1e-9
     # asymmetric turning points: Δr + 1 changes sign at the left jump (−3 mm), so every
     # oscillation is centred between that jump and 0
@@ -414,5 +420,135 @@ def test_selftest_recombined_published_wheels(tmp_path, published_wheels, shared
 
 def test_profiles_delta_r_is_the_contact_delta_r(published_wheels):
     bench, cases, tables = published_wheels
-    f = profiles_delta_r(bench.folder, cases["E1"])
+    f = profiles_delta_r(bench.folder, cases["E1"], margin=0.0)
     np.testing.assert_allclose(f.delta_r, tables["E1"].delta_r, atol=1e-12)
+    # the route's own sweep: the grid widened by the margin on the same step, same Δr on the grid
+    wide = profiles_delta_r(bench.folder, cases["E1"])
+    np.testing.assert_allclose(wide.y, profiles_shifts(cases["E1"]), atol=1e-12)
+    assert wide.y[0] == pytest.approx(-6.8 - PROFILES_MARGIN_MM) and wide.y[-1] == pytest.approx(6.8 + PROFILES_MARGIN_MM)
+    on_grid = np.isin(np.round(wide.y, 6), np.round(cases["E1"].shifts, 6))
+    np.testing.assert_allclose(wide.delta_r[on_grid], tables["E1"].delta_r, atol=1e-9)
+
+
+# ----------------------------------------------------------------------------- bad benchmark folders
+def _rewrite_delta_r(folder: Path, keep) -> None:
+    """Keep only the rows (case, y, Δr) of delta_r.csv for which ``keep(case, y)`` holds."""
+    with open(folder / "delta_r.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    kept = [rows[0]] + [r for r in rows[1:] if keep(r[0], float(r[1]))]
+    with open(folder / "delta_r.csv", "w", newline="") as fh:
+        csv.writer(fh).writerows(kept)
+
+
+@pytest.mark.parametrize("half_width, rows", [(3.0, 61), (0.1, 3)])
+def test_selftest_delta_r_table_shorter_than_its_declared_grid_is_bad_input(tmp_path, capsys, half_width, rows):
+    # cases.csv declares the grid -12 ... 12 mm (241 points); a table cut to ±3 mm used to pass
+    # with the amplitudes it supports, a 3-row one failed with "no amplitude given"
+    folder = _cone_folder(tmp_path / "cut", [_cone_case("C1", 0.2, 0.2, 920, 920)])
+    _rewrite_delta_r(folder, lambda case, y: abs(y) <= half_width + 1e-9)
+    with pytest.raises(ConicityError) as exc:
+        read_benchmark(folder)
+    msg = str(exc.value)
+    assert "delta_r.csv case C1" in msg and f"has {rows} rows" in msg
+    assert "declares the grid -12 ... 12 mm in steps of 0.1 mm (241 points)" in msg
+    assert main(["selftest", "en15302", str(folder)]) == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert len(err) == 1 and err[0].startswith("wrprofile: error:") and "case C1" in err[0]
+
+
+def test_selftest_delta_r_rows_off_the_grid_and_wrong_n_points_are_bad_input(tmp_path):
+    folder = _cone_folder(tmp_path / "off", [_cone_case("C1", 0.2, 0.2, 920, 920)])
+    text = (folder / "delta_r.csv").read_text()
+    (folder / "delta_r.csv").write_text(text.replace("\nC1,0.5,", "\nC1,0.55,"))
+    with pytest.raises(ConicityError, match=r"row y = 0.55 mm is off its grid point 0.5 mm"):
+        read_benchmark(folder)
+    (folder / "delta_r.csv").write_text(text)
+    cases = (folder / "cases.csv").read_text()
+    (folder / "cases.csv").write_text(cases.replace(",0.1,241", ",0.1,240"))
+    with pytest.raises(ConicityError, match=r"case C1: n_points = 240, but the grid .* has 241 points"):
+        read_benchmark(folder)
+
+
+@pytest.mark.parametrize("diameter", ["0", "-920", "abc"])
+def test_selftest_non_positive_wheel_diameter_is_bad_input(tmp_path, capsys, diameter):
+    # a diameter of 0 used to run (r0 = 0) and FAIL with exit 1; 'abc' gave exit 2
+    folder = _cone_folder(tmp_path / "d", [_cone_case("C1", 0.2, 0.2, 920, 920)])
+    rows = (folder / "cases.csv").read_text().splitlines()
+    cells = rows[1].split(",")
+    cells[4] = diameter
+    (folder / "cases.csv").write_text("\n".join([rows[0], ",".join(cells)]) + "\n")
+    assert main(["selftest", "en15302", str(folder)]) == 2
+    err = capsys.readouterr().err
+    assert "case C1 right wheel diameter" in err and repr(diameter) in err
+
+
+# ----------------------------------------------------------------------------- the sweep of the profiles route
+def _narrow_grid_case(name, half_width, d_left):
+    """The cone pair λ = 0.2 at 920/``d_left`` mm on a grid of ±``half_width`` mm (centre −(920 − d_left)/0.8)."""
+    c = _cone_case(name, 0.2, 0.2, d_left, 920)
+    grid = np.round(np.arange(-half_width, half_width + 1e-9, 0.1), 10)
+    c.update(y=grid, d=0.4 * grid + 0.5 * (920 - d_left), a=AMPS, ref=np.full(AMPS.size, 0.2))
+    return c
+
+
+def test_selftest_profiles_route_sweeps_beyond_the_grid(tmp_path):
+    # centre −2 mm (Δr offset +0.8 mm): on the ±7 mm grid only ŷ <= 5 mm is supported; the sweep over
+    # the grid ±1.5 mm supports 6.5 mm, so every amplitude 1 ... 6 mm is checked (it used to FAIL
+    # with 10 NaN points and max_abs_error NaN)
+    c = _narrow_grid_case("N7", 7.0, 918.4)
+    assert c["centre"] == pytest.approx(-2.0)
+    res = run_en15302(_cone_folder(tmp_path / "n7", [c]), routes=("profiles",))
+    r = res.results[0]
+    assert res.passed, res.format_table()
+    assert r.points_checked == 51 and r.points_unsupported == 0 and r.max_abs_error < 1e-6
+    assert r.delta_r.y[0] == pytest.approx(-7.0 - PROFILES_MARGIN_MM)
+
+
+def test_selftest_profiles_route_counts_unsupported_amplitudes(tmp_path):
+    # centre −2 mm on a ±6 mm grid: the sweep (±7.5 mm) supports 5.5 mm; 5.6 ... 6.0 mm are not
+    # checked but counted and noted, and max_abs_error is that of the computed points
+    c = _narrow_grid_case("N6", 6.0, 918.4)
+    res = run_en15302(_cone_folder(tmp_path / "n6", [c]))
+    tab, e2e = res.results
+    assert res.passed, res.format_table()
+    assert e2e.points_checked == 46 and e2e.points_unsupported == 5
+    assert np.isfinite(e2e.max_abs_error) and e2e.max_abs_error < 1e-6
+    assert any("5 reference amplitude(s) from 5.6 to 6 mm" in n and "not checked" in n for n in e2e.notes)
+    # the ±6 mm table itself supports 4 mm: 4.1 ... 6 mm are counted as unsupported there too
+    assert tab.points_checked == 31 and tab.points_unsupported == 20 and tab.passed
+    s = e2e.summary()
+    assert s["points_unsupported"] == 5 and s["max_abs_error"] < 1e-6
+
+
+def test_selftest_profiles_route_falls_back_to_the_grid(tmp_path):
+    # wheels cut at 9 mm on the field side: the ±12 mm grid stays on the data (contact at
+    # u = −λR − y >= −8... 8 mm), the sweep to ±13.5 mm does not (ShiftRangeError): the grid is used
+    c = _cone_case("C1", 0.2, 0.2, 920, 920)
+    profiles = {"rail_R20.csv": _crown_rail()}
+    w = _cone_wheel(0.2)
+    profiles["wheel_20.csv"] = w[(w[:, 0] >= -29) & (w[:, 0] <= 9)]
+    res = run_en15302(_make_folder(tmp_path / "fb", [c], profiles), routes=("profiles",))
+    r = res.results[0]
+    assert res.passed, res.format_table()
+    assert r.delta_r.y[0] == pytest.approx(-12.0) and r.delta_r.y[-1] == pytest.approx(12.0)
+    assert any("do not support the sweep -13.5 ... 13.5 mm" in n and "grid -12 ... 12 mm instead" in n
+               for n in r.notes)
+
+
+# ----------------------------------------------------------------------------- "next to a jump"
+def test_selftest_significant_jump_threshold_separates_the_benchmark_jumps(shared_data):
+    """E1's resampled wheel gives 23 tread jumps of <= 0.15 mm in Δr (a property of the 1001-point
+    resampling); they must not make 27 of 51 amplitudes "next to a jump" (the old rule).  The
+    flange-root jumps of E1 (|y| > 6.2 mm) and every jump of E2-E4 exceed SIGNIFICANT_JUMP_MM."""
+    res = run_en15302(shared_data / "en15302_2008", routes=("profiles",))
+    by = {r.case: r for r in res.results}
+    e1 = by["E1"]
+    tread = np.abs(e1.jump_y) < 4.0
+    assert tread.sum() >= 20
+    assert np.max(np.abs(e1.jump_step[tread])) < SIGNIFICANT_JUMP_MM < np.min(np.abs(e1.jump_step[~tread]))
+    assert e1.near_jump.sum() == 0
+    for c in ("E2", "E3", "E4"):
+        assert np.all(np.abs(by[c].jump_step) >= SIGNIFICANT_JUMP_MM)
+    # E2/E3: the amplitudes next to their tread jump (2.999 / 2.496 mm), nothing else
+    np.testing.assert_allclose(by["E2"].amplitude[by["E2"].near_jump], [2.8, 2.9, 3.0, 3.1])
+    np.testing.assert_allclose(by["E3"].amplitude[by["E3"].near_jump], [2.3, 2.4, 2.5, 2.6])

@@ -9,9 +9,13 @@ Folder layout
 ``cases.csv``
     ``case, right_wheel_profile, left_wheel_profile, rail_profile,
     right_wheel_diameter_mm, left_wheel_diameter_mm, type, delta_r_grid_y_min_mm,
-    delta_r_grid_y_max_mm, delta_r_grid_step_mm, n_points``.
+    delta_r_grid_y_max_mm, delta_r_grid_step_mm, n_points``.  Diameters must be
+    positive; the grid must be a whole number of steps, and ``n_points`` (checked when
+    the column is present) its number of points.
 ``delta_r.csv``
-    ``case, y_mm, delta_r_mm[, note]``: the standard's Δr table of every case.
+    ``case, y_mm, delta_r_mm[, note]``: the standard's Δr table of every case, one row
+    per shift of the case's declared grid (checked to :data:`GRID_TOLERANCE`: a table
+    that does not match its grid is bad input, not a shorter benchmark).
 ``conicity.csv``
     ``case, yhat_mm, tan_gamma_e_ref, upper, lower, upper_supplementary,
     lower_supplementary`` (read by position: columns 4/5 are the narrow band
@@ -36,14 +40,26 @@ Routes (:data:`ROUTES`)
     (``Setup(..., rail_origin_offset=750)``, flange backs 1360 mm apart), rails already
     inclined, **no wheelset roll** (the way the EN 15302:2008 tables were made,
     ``methods.md`` §2.1), ``r0 = D/2`` per side, each side's own wheel profile, shifts on
-    the case's Δr grid, contact jumps kept exact (refined to 1e-4 mm), conicity by the
-    reference method at ŷ = 1.0 … 6.0 mm (:data:`END_TO_END_AMPLITUDES`).  Passes when
-    every value is inside the narrow band, except at amplitudes whose turning points fall
-    next to a Δr jump, where the supplementary band applies (``methods.md`` §3.7).
+    the case's Δr grid extended by :data:`PROFILES_MARGIN_MM` on each side with the same
+    step (so that an oscillation whose centre is shifted by unequal diameters is not cut
+    off by the standard's table range; if the profiles do not reach that far -- a
+    :class:`~wrprofile.errors.ShiftRangeError` -- the grid itself, with a note), contact
+    jumps kept exact (refined to 1e-4 mm), conicity by the reference method at ŷ = 1.0 …
+    6.0 mm (:data:`END_TO_END_AMPLITUDES`).  Passes when every value is inside the narrow
+    band, except at amplitudes whose turning points fall next to a Δr jump, where the
+    supplementary band applies (``methods.md`` §3.7).
+
+On both routes an amplitude the Δr does not support (its turning points would leave the
+Δr range) is not checked; the route's notes count such amplitudes, and
+``max_abs_error`` is taken over the computed points.
 
 "Next to a jump" (the supplementary band "allows for a jump found one 0.1 mm grid cell
 earlier or later than in the reference"): a turning point lies in the grid cell of the
-case's Δr grid that contains a jump, or in one of its two neighbouring cells.
+case's Δr grid that contains a *significant* jump, or in one of its two neighbouring
+cells.  A jump is significant when its Δr step is at least :data:`SIGNIFICANT_JUMP_MM`:
+the 1001-point resampled benchmark wheels give many tiny contact jumps on the tread
+(E1: 23 of 0.02-0.15 mm) that are a property of the resampling, not the jumps the
+supplementary band is about (E2-E4: 0.86-5.8 mm, E1's flange-root jumps 0.41-2.9 mm).
 """
 
 from __future__ import annotations
@@ -57,7 +73,7 @@ import numpy as np
 
 from wrprofile.conicity import equivalent_conicity, max_supported_amplitude, turning_points
 from wrprofile.deltar import DeltaRFunction
-from wrprofile.errors import ConicityError, WrProfileError
+from wrprofile.errors import ConicityError, ShiftRangeError, WrProfileError
 
 __all__ = [
     "ROUTES",
@@ -70,8 +86,12 @@ __all__ = [
     "read_benchmark",
     "profile_path",
     "profiles_setup",
+    "profiles_shifts",
     "profiles_delta_r",
     "NEAR_JUMP_CELLS",
+    "SIGNIFICANT_JUMP_MM",
+    "PROFILES_MARGIN_MM",
+    "GRID_TOLERANCE",
     "RouteResult",
     "SelftestResult",
     "run_en15302",
@@ -91,6 +111,16 @@ BENCHMARK_RAIL_ORIGIN_OFFSET = 750.0
 #: Neighbouring grid cells on each side of a jump's cell in which a turning point counts
 #: as "next to the jump".
 NEAR_JUMP_CELLS = 1
+#: Smallest Δr step of a jump that counts for the "next to a jump" rule [mm].  Chosen
+#: from the benchmark profiles end to end: E1's resampling jumps on the tread are at
+#: most 0.15 mm, the smallest jump of E2-E4 is 0.86 mm and E1's flange-root jumps start
+#: at 0.41 mm; 0.3 mm separates the two groups.
+SIGNIFICANT_JUMP_MM = 0.3
+#: Lateral margin by which the ``"profiles"`` route sweeps beyond the case's Δr grid on
+#: each side [mm] (same step; the grid alone if the profiles do not reach that far).
+PROFILES_MARGIN_MM = 1.5
+#: Largest admissible distance of a Δr table's ``y`` from its declared grid point [mm].
+GRID_TOLERANCE = 1e-6
 _EPS = 1e-9
 
 
@@ -241,9 +271,14 @@ class BenchmarkCase:
     @property
     def shifts(self) -> np.ndarray:
         """The case's Δr grid [mm]."""
-        lo, hi, step = self.grid
-        n = int(math.floor((hi - lo) / step + 1e-6)) + 1
-        return np.round(lo + step * np.arange(n), 10)
+        return _grid_points(*self.grid)
+
+
+def _grid_points(lo: float, hi: float, step: float, margin: float = 0.0) -> np.ndarray:
+    """``lo − margin … hi + margin`` in steps of ``step`` through the grid points [mm]."""
+    k = int(math.floor(margin / step + 1e-6))
+    n = int(math.floor((hi - lo) / step + 1e-6)) + 1
+    return np.round(lo + step * np.arange(-k, n + k), 10)
 
 
 @dataclass(frozen=True)
@@ -280,6 +315,54 @@ def _float(value, what: str, path: Path) -> float:
     return out
 
 
+def _diameter(value, what: str, path: Path) -> float:
+    d = _float(value, what, path)
+    if d <= 0:
+        raise ConicityError(f"{path}: {what} is {value!r}; a wheel diameter must be positive [mm] (e.g. 920)")
+    return d
+
+
+def _check_grid(name: str, grid: tuple[float, float, float], n_points, f: DeltaRFunction, cases_path: Path,
+                dr_path: Path) -> None:
+    """The Δr table of case ``name`` must hold one row per point of its declared grid."""
+    lo, hi, step = grid
+    cells = (hi - lo) / step
+    if abs(cells - round(cells)) > 1e-6 * max(1.0, cells):
+        raise ConicityError(
+            f"{cases_path}: case {name}: the Δr grid {lo:g} ... {hi:g} mm is not a whole number of "
+            f"{step:g} mm steps ({cells:.6g}); correct delta_r_grid_y_min/max/step_mm"
+        )
+    n_grid = int(round(cells)) + 1
+    declared = f"{cases_path} declares the grid {lo:g} ... {hi:g} mm in steps of {step:g} mm ({n_grid} points)"
+    if n_points is not None:
+        try:
+            n = float(n_points)
+        except (TypeError, ValueError):
+            n = float("nan")
+        if not (math.isfinite(n) and n == int(n)):
+            raise ConicityError(f"{cases_path}: case {name}: n_points is {n_points!r}, not a whole number")
+        if int(n) != n_grid:
+            raise ConicityError(
+                f"{cases_path}: case {name}: n_points = {int(n)}, but the grid {lo:g} ... {hi:g} mm in steps of "
+                f"{step:g} mm has {n_grid} points; correct n_points or the grid columns"
+            )
+    y = f.y
+    grid_y = _grid_points(lo, hi, step)
+    if y.size == grid_y.size and float(np.max(np.abs(y - grid_y))) <= GRID_TOLERANCE:
+        return
+    dy = np.diff(y)
+    steps = f"step {dy[0]:g} mm" if np.ptp(dy) <= GRID_TOLERANCE else f"steps {dy.min():g} to {dy.max():g} mm"
+    if y.size == grid_y.size:
+        i = int(np.argmax(np.abs(y - grid_y)))
+        where = f"; row y = {y[i]:g} mm is off its grid point {grid_y[i]:g} mm"
+    else:
+        where = ""
+    raise ConicityError(
+        f"{dr_path} case {name}: the Δr table has {y.size} rows, y from {y[0]:g} to {y[-1]:g} mm ({steps}){where}, "
+        f"but {declared}; give Δr at every grid shift or correct the grid in {cases_path.name}"
+    )
+
+
 def read_benchmark(folder) -> Benchmark:
     """Read a benchmark folder (layout in the module docstring).
 
@@ -288,7 +371,9 @@ def read_benchmark(folder) -> Benchmark:
     FileNotFoundError
         The folder or one of its files is missing.
     ConicityError
-        A malformed file, a case without Δr table or reference curve, a bad Δr table.
+        A malformed file, a case without Δr table or reference curve, a bad Δr table, a
+        Δr table that does not match the case's declared grid (``delta_r_grid_*``,
+        ``n_points``), a wheel diameter that is not a positive number.
     """
     folder = Path(folder)
     if not folder.is_dir():
@@ -318,16 +403,20 @@ def read_benchmark(folder) -> Benchmark:
         grid = tuple(_float(row[c], f"case {name} {c}", cases_path) for c in cols[6:9])
         if not (grid[2] > 0 and grid[1] > grid[0]):
             raise ConicityError(f"{cases_path}: case {name}: the Δr grid {grid} needs y_min < y_max and step > 0")
+        right_d = _diameter(row["right_wheel_diameter_mm"], f"case {name} right wheel diameter", cases_path)
+        left_d = _diameter(row["left_wheel_diameter_mm"], f"case {name} left wheel diameter", cases_path)
+        f = read_delta_r_csv(dr_path, case=name)
+        _check_grid(name, grid, row["n_points"] if "n_points" in table.columns else None, f, cases_path, dr_path)
         out.append(
             BenchmarkCase(
                 case=name,
                 right_wheel=str(row["right_wheel_profile"]).strip(),
                 left_wheel=str(row["left_wheel_profile"]).strip(),
                 rail=str(row["rail_profile"]).strip(),
-                right_diameter=_float(row["right_wheel_diameter_mm"], f"case {name} right wheel diameter", cases_path),
-                left_diameter=_float(row["left_wheel_diameter_mm"], f"case {name} left wheel diameter", cases_path),
+                right_diameter=right_d,
+                left_diameter=left_d,
                 grid=grid,
-                delta_r=read_delta_r_csv(dr_path, case=name),
+                delta_r=f,
                 amplitude=values[:, 0],
                 reference=values[:, 1],
                 upper=values[:, 2],
@@ -362,6 +451,9 @@ class RouteResult:
     case, route : str
     points_checked : int
         Amplitudes compared.
+    points_unsupported : int
+        Reference amplitudes in the route's range that the Δr does not support (not
+        checked; see ``notes``).
     points_outside_band : int
         Amplitudes outside the admissible band (narrow band, or the supplementary band
         next to a jump) or not computable.
@@ -369,14 +461,18 @@ class RouteResult:
         Amplitudes outside the narrow band but admitted by the supplementary band next to
         a jump.
     max_abs_error : float
-        Largest ``|tan γe − tan γe,ref|`` [-] (NaN if nothing was computable).
+        Largest ``|tan γe − tan γe,ref|`` over the computed points [-] (NaN if nothing
+        was computable).
     passed : bool
     amplitude, tan_gamma_e, reference, y_minus, y_plus : ndarray
         The compared values [mm] / [-].
     near_jump : ndarray of bool
-        Amplitudes with a turning point next to a jump.
+        Amplitudes with a turning point next to a significant jump
+        (:data:`SIGNIFICANT_JUMP_MM`).
     jump_y : ndarray
         Jump positions of the Δr used [mm].
+    jump_step : ndarray
+        Δr step of each jump, ``Δr(y_j⁺) − Δr(y_j⁻)`` [mm].
     delta_r : DeltaRFunction or None
         The Δr used.
     notes : tuple of str
@@ -401,6 +497,8 @@ class RouteResult:
     delta_r: DeltaRFunction | None = None
     notes: tuple[str, ...] = ()
     error: str | None = None
+    points_unsupported: int = 0
+    jump_step: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     def summary(self) -> dict:
         """The JSON entry of this route."""
@@ -408,6 +506,7 @@ class RouteResult:
             "case": self.case,
             "route": self.route,
             "points_checked": int(self.points_checked),
+            "points_unsupported": int(self.points_unsupported),
             "points_outside_band": int(self.points_outside_band),
             "points_in_supplementary_band": int(self.points_in_supplementary_band),
             "max_abs_error": None if not math.isfinite(self.max_abs_error) else float(self.max_abs_error),
@@ -474,7 +573,13 @@ class SelftestResult:
 
 
 # --------------------------------------------------------------------------- the routes
+def _jump_steps(f: DeltaRFunction) -> np.ndarray:
+    """Δr step of every jump of ``f`` [mm]."""
+    return np.asarray(f.jump_after, dtype=float) - np.asarray(f.jump_before, dtype=float)
+
+
 def _near_jump(y_minus, y_plus, jumps, grid) -> np.ndarray:
+    """Turning points in the grid cell of one of ``jumps`` or in a neighbouring cell."""
     lo, _, step = grid
     near = np.zeros(np.shape(y_minus), dtype=bool)
     for yj in np.asarray(jumps, dtype=float):
@@ -485,8 +590,28 @@ def _near_jump(y_minus, y_plus, jumps, grid) -> np.ndarray:
     return near
 
 
+def _failed(case: BenchmarkCase, route: str, use: np.ndarray, error: str, notes=(), unsupported: int = 0) -> RouteResult:
+    return RouteResult(case=case.case, route=route, points_checked=int(use.sum()),
+                       points_outside_band=int(use.sum()), points_in_supplementary_band=0,
+                       max_abs_error=float("nan"), passed=False, notes=tuple(notes), error=error,
+                       points_unsupported=unsupported)
+
+
 def _compare(case: BenchmarkCase, route: str, f: DeltaRFunction, use: np.ndarray, *, supplementary: bool,
              tolerance: float | None, notes: list[str]) -> RouteResult:
+    """Compare ``f``'s conicity with the reference at the amplitudes ``use`` that ``f`` supports."""
+    amax = max_supported_amplitude(f)
+    inside = case.amplitude <= amax + _EPS
+    beyond = case.amplitude[use & ~inside]
+    if beyond.size:
+        notes.append(
+            f"{beyond.size} reference amplitude(s) from {beyond.min():g} to {beyond.max():g} mm lie beyond what the "
+            f"Δr ({f.y[0]:g} to {f.y[-1]:g} mm) supports ({amax:.2f} mm); not checked"
+        )
+    use = use & inside
+    if not use.any():
+        return _failed(case, route, use, f"no reference amplitude of this route is supported by the Δr "
+                       f"(largest supported amplitude {amax:.3f} mm)", notes, int(beyond.size))
     a = case.amplitude[use]
     ref = case.reference[use]
     with warnings.catch_warnings(record=True) as caught:
@@ -496,9 +621,10 @@ def _compare(case: BenchmarkCase, route: str, f: DeltaRFunction, use: np.ndarray
     for w in caught:
         if str(w.message) not in notes:
             notes.append(str(w.message))
+    steps = _jump_steps(f)
     narrow = np.isfinite(tg) & (tg >= case.lower[use] - _EPS) & (tg <= case.upper[use] + _EPS)
     if supplementary:
-        near = _near_jump(ym, yp, f.jump_y, case.grid)
+        near = _near_jump(ym, yp, f.jump_y[np.abs(steps) >= SIGNIFICANT_JUMP_MM], case.grid)
         wide = np.isfinite(tg) & (tg >= case.lower_supplementary[use] - _EPS) & (tg <= case.upper_supplementary[use] + _EPS)
         in_supp = ~narrow & near & wide
     else:
@@ -506,8 +632,11 @@ def _compare(case: BenchmarkCase, route: str, f: DeltaRFunction, use: np.ndarray
         in_supp = np.zeros(a.shape, dtype=bool)
     outside = ~narrow & ~in_supp
     err = np.abs(tg - ref)
-    max_err = float(np.max(err)) if np.all(np.isfinite(err)) and err.size else float("nan")
-    passed = bool(a.size) and not outside.any() and math.isfinite(max_err)
+    finite = np.isfinite(err)
+    max_err = float(np.max(err[finite])) if finite.any() else float("nan")
+    if not finite.all():
+        notes.append(f"{int((~finite).sum())} amplitude(s) gave no conicity (NaN); counted as outside the band")
+    passed = not outside.any() and math.isfinite(max_err)
     if tolerance is not None and math.isfinite(max_err):
         passed = passed and max_err <= tolerance
         if max_err > tolerance:
@@ -516,22 +645,14 @@ def _compare(case: BenchmarkCase, route: str, f: DeltaRFunction, use: np.ndarray
         case=case.case, route=route, points_checked=int(a.size), points_outside_band=int(outside.sum()),
         points_in_supplementary_band=int(in_supp.sum()), max_abs_error=max_err, passed=passed,
         amplitude=a, tan_gamma_e=tg, reference=ref, y_minus=ym, y_plus=yp, near_jump=near,
-        jump_y=f.jump_y, delta_r=f, notes=tuple(notes),
+        jump_y=f.jump_y, delta_r=f, notes=tuple(notes), points_unsupported=int(beyond.size), jump_step=steps,
     )
 
 
 def _tabulated(case: BenchmarkCase) -> RouteResult:
-    f = case.delta_r
-    amax = max_supported_amplitude(f)
-    use = case.amplitude <= amax + _EPS
-    notes = []
-    if not use.all():
-        beyond = case.amplitude[~use]
-        notes.append(
-            f"{beyond.size} reference amplitude(s) from {beyond.min():g} to {beyond.max():g} mm lie beyond what the "
-            f"table supports ({amax:.2f} mm); not checked"
-        )
-    return _compare(case, "tabulated", f, use, supplementary=False, tolerance=TABULATED_TOLERANCE, notes=notes)
+    use = np.ones(case.amplitude.shape, dtype=bool)
+    return _compare(case, "tabulated", case.delta_r, use, supplementary=False, tolerance=TABULATED_TOLERANCE,
+                    notes=[])
 
 
 def profiles_setup(folder, case: BenchmarkCase):
@@ -560,26 +681,56 @@ def profiles_setup(folder, case: BenchmarkCase):
     )
 
 
-def profiles_delta_r(folder, case: BenchmarkCase) -> DeltaRFunction:
-    """Δr of a case end to end from its profiles (geometry of the ``"profiles"`` route)."""
+def profiles_shifts(case: BenchmarkCase, margin: float = PROFILES_MARGIN_MM) -> np.ndarray:
+    """The case's Δr grid extended by ``margin`` [mm] on each side, same step [mm]."""
+    m = float(margin)
+    if not (math.isfinite(m) and m >= 0):
+        raise ConicityError(f"margin {margin!r}: it must be a finite number >= 0 [mm]")
+    return _grid_points(*case.grid, margin=m)
+
+
+def _profiles_sweep(folder, case: BenchmarkCase, margin: float) -> tuple[DeltaRFunction, str | None]:
     from wrprofile.contact import contact_table
 
     setup = profiles_setup(Path(folder), case)
-    table = contact_table(setup, case.shifts, roll=False)
-    return table.delta_r_function()
+    wide = profiles_shifts(case, margin)
+    try:
+        return contact_table(setup, wide, roll=False).delta_r_function(), None
+    except ShiftRangeError as exc:
+        if wide.size == case.shifts.size:
+            raise
+        note = (f"the profiles do not support the sweep {wide[0]:g} ... {wide[-1]:g} mm ({exc}); "
+                f"swept on the case's grid {case.shifts[0]:g} ... {case.shifts[-1]:g} mm instead")
+    return contact_table(setup, case.shifts, roll=False).delta_r_function(), note
+
+
+def profiles_delta_r(folder, case: BenchmarkCase, *, margin: float = PROFILES_MARGIN_MM) -> DeltaRFunction:
+    """Δr of a case end to end from its profiles (geometry of the ``"profiles"`` route).
+
+    Parameters
+    ----------
+    folder : str or Path
+        The benchmark folder.
+    case : BenchmarkCase
+    margin : float
+        The shifts run over the case's grid extended by ``margin`` on each side, same
+        step [mm] (:data:`PROFILES_MARGIN_MM`; 0 for the grid itself).  If the profiles
+        do not reach that far (:class:`~wrprofile.errors.ShiftRangeError`) the grid
+        itself is swept.
+    """
+    return _profiles_sweep(folder, case, margin)[0]
 
 
 def _profiles(folder: Path, case: BenchmarkCase) -> RouteResult:
     lo, hi = END_TO_END_AMPLITUDES
     use = (case.amplitude >= lo - _EPS) & (case.amplitude <= hi + _EPS)
     try:
-        f = profiles_delta_r(folder, case)
+        f, note = _profiles_sweep(folder, case, PROFILES_MARGIN_MM)
     except (WrProfileError, FileNotFoundError) as exc:
         msg = f"{exc.strerror}: {exc.filename}" if isinstance(exc, FileNotFoundError) else str(exc)
-        return RouteResult(case=case.case, route="profiles", points_checked=int(use.sum()),
-                           points_outside_band=int(use.sum()), points_in_supplementary_band=0,
-                           max_abs_error=float("nan"), passed=False, error=msg)
-    return _compare(case, "profiles", f, use, supplementary=True, tolerance=None, notes=[])
+        return _failed(case, "profiles", use, msg)
+    notes = [note] if note else []
+    return _compare(case, "profiles", f, use, supplementary=True, tolerance=None, notes=notes)
 
 
 def run_en15302(folder, *, routes=ROUTES, cases=None) -> SelftestResult:
@@ -627,8 +778,9 @@ def run_en15302(folder, *, routes=ROUTES, cases=None) -> SelftestResult:
         f"tabulated: the case's Δr table, every reference amplitude it supports, narrow band and "
         f"|error| <= {TABULATED_TOLERANCE:g}",
         f"profiles: wheel and rail origins at ±{BENCHMARK_RAIL_ORIGIN_OFFSET:g} mm, rails already inclined, no roll, "
-        f"r0 = D/2 per side, Δr jumps exact, amplitudes {lo:g}-{hi:g} mm; supplementary band only with a turning "
-        "point in a jump's 0.1 mm grid cell or a neighbouring one",
+        f"r0 = D/2 per side, shifts over the Δr grid ±{PROFILES_MARGIN_MM:g} mm, Δr jumps exact, amplitudes "
+        f"{lo:g}-{hi:g} mm; supplementary band only with a turning point in the grid cell of a jump of at least "
+        f"{SIGNIFICANT_JUMP_MM:g} mm in Δr or a neighbouring cell",
         "method: reference (wavelength by integration, EN 15302:2008 Annex B), exact closed-form integral",
     )
     return SelftestResult(folder=bench.folder, results=tuple(results), settings=settings)

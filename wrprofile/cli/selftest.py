@@ -23,14 +23,17 @@ def register(sub) -> None:
     e = tests.add_parser(
         "en15302",
         help="EN 15302:2008 equivalent-conicity cases, from the tabulated Δr and end to end from the profiles",
-        description="Every case of DIR/cases.csv, from the tabulated Δr (DIR/delta_r.csv) and end to end from "
-                    "DIR/profiles (wheel and rail origins at ±750 mm, rails already inclined, no roll, r0 = D/2 "
-                    "per side), compared with the reference band of DIR/conicity.csv. Exit 0 only if all pass.",
+        description="Every case of DIR/cases.csv, from the tabulated Δr (DIR/delta_r.csv, one row per point of "
+                    "the case's declared grid) and end to end from DIR/profiles (wheel and rail origins at ±750 mm, "
+                    "rails already inclined, no roll, r0 = D/2 per side, shifts over the grid ±1.5 mm), compared "
+                    "with the reference band of DIR/conicity.csv. Amplitudes the Δr does not support are counted "
+                    "(points_unsupported) and not checked. Exit 0 only if all pass, 1 if one fails, 2 for a "
+                    "missing or malformed folder.",
     )
     e.add_argument("folder", metavar="DIR", help="benchmark folder laid out like ../shared/data/en15302_2008")
     e.add_argument("--json", action="store_true",
-                   help='print {"passed": bool, "cases": [{"case", "route", "points_checked", "points_outside_band", '
-                        '"points_in_supplementary_band", "max_abs_error", "passed"}, ...]}')
+                   help='print {"passed": bool, "cases": [{"case", "route", "points_checked", "points_unsupported", '
+                        '"points_outside_band", "points_in_supplementary_band", "max_abs_error", "passed"}, ...]}')
     e.set_defaults(func=run)
 
 
