@@ -139,3 +139,25 @@ def test_side_from_the_file_unless_given(capsys, shared_data):
     f = str(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")
     assert _json(capsys, ["profile", f, "--json"])["side"] == "left"
     assert _json(capsys, ["profile", f, "--side", "right", "--json"])["side"] == "right"
+
+
+def test_review_5_cli_warns_about_an_implausible_lateral_reference(capsys, tmp_path):
+    """Review defect 5: S1002 without its flange back, moved by +10 mm (Sd 42.2): exit 0, one warning line on stderr."""
+    from wrprofile.standards import standard_profile
+
+    s = standard_profile("S1002")
+    keep = s.y > -69.6
+    for dy, warned in ((0.0, False), (10.0, True)):
+        f = tmp_path / f"shift{dy:g}.csv"
+        f.write_text("".join(f"{a + dy:.10f},{b:.10f}\n" for a, b in zip(s.y[keep][::3], s.z[keep][::3])))
+        for extra in ([], ["--no-align"]):
+            assert main(["profile", str(f), "--json", *extra]) == 0
+            cap = capsys.readouterr()
+            d = json.loads(cap.out)
+            assert bool(d["warnings"]) is warned, (dy, extra)
+            if warned:
+                assert d["flange_thickness_mm"] == pytest.approx(42.2, abs=0.05)  # the taping line moved too
+                assert cap.err.count("\n") == 1
+                assert cap.err.startswith("wrprofile: warning: the lateral reference is probably wrong: Sd = 42.2 mm")
+            else:
+                assert cap.err == ""

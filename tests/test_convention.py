@@ -255,3 +255,38 @@ def test_flange_back_locator_agrees_with_the_measures(s1002):
     assert fb.present and m.flange_back_reference == "face"
     assert fb.y == pytest.approx(m.flange_back_y, abs=1e-6)
     assert math.isclose(fb.y, -70.0, abs_tol=1e-6)
+
+
+def _s1002_without_flange_back(s1002, dy=0.0):
+    """S1002 points from y = -69.6 on, where the flange-back rounding is 11° from vertical (as MBench S1002)."""
+    keep = s1002.y > -69.6
+    return Profile("cut", s1002.y[keep][::3] + dy, s1002.z[keep][::3], kind="wheel")
+
+
+def test_review_5_wrong_lateral_reference_without_flange_back_is_not_silent(s1002):
+    """Review defect 5: S1002 moved by +10 mm with the flange back not in the data gave Sd 42.5, silently.
+
+    The flange back cannot be found, so the reference is kept (a translation is *not* undone);
+    the plausibility check names Sd (real wheels 20-40 mm) and the start of the data 10.4 mm
+    inside y = -70.
+    """
+    ok = cv.align_profile(_s1002_without_flange_back(s1002))
+    assert not cv.flange_back(ok).present
+    assert not any(s.startswith("warning:") for s in ok.provenance.steps)
+    assert cv.lateral_reference_warning(ok) is None
+    bad = cv.align_profile(_s1002_without_flange_back(s1002, 10.0))
+    assert np.abs(bad.y - ok.y - 10.0).max() < 1e-9  # kept: alignment cannot undo it without the flange back
+    (w,) = [s for s in bad.provenance.steps if s.startswith("warning:")]
+    assert w.startswith("warning: the lateral reference is probably wrong: Sd = 42.")
+    assert "10.4 mm inside the flange back at y = -70" in w and "'# origin: flange back'" in w
+    assert w == cv.lateral_reference_warning(bad)
+    # a flange back in the data is checked by the alignment itself: no warning even for odd measures
+    assert cv.lateral_reference_warning(s1002.translated(10.0, 0.0)) is None
+
+
+def test_review_5_start_of_data_far_inside_the_flange_back_alone_warns(s1002):
+    """Sd within 20-40 mm but the data start 6 mm inside the flange back: the reference is doubted."""
+    keep = s1002.y > -64.0
+    p = cv.align_profile(Profile("short", s1002.y[keep][::3], s1002.z[keep][::3], kind="wheel"))
+    w = cv.lateral_reference_warning(p)
+    assert w is not None and "Sd =" not in w and "6.0 mm inside the flange back" in w

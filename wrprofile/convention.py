@@ -44,7 +44,10 @@ Alignment (:func:`align_profile`):
   vertical tangent) is moved to ``y = -70`` when it is in the data; otherwise the
   lateral reference of the format is kept (MiniProf: ``X = 0`` at the flange back) and
   the step says why.  Then ``z`` is shifted so that ``z(0) = 0`` on the smooth curve (the
-  tread reference at the taping line).
+  tread reference at the taping line).  Alignment undoes a translation of the file's
+  coordinates only when the flange back is in the data; otherwise the kept reference is
+  checked for plausibility (:func:`lateral_reference_warning`) and a warning step is
+  recorded when ``Sd``, ``Sh``, ``qR`` or the start of the data do not fit a real wheel.
 * rail — ``z`` is shifted so that the highest point of the smooth curve is at ``z = 0``.
   Laterally, when both sides of the head reach ``h = 14 mm`` below the top, the
   centre of the head at that depth (midpoint between the gauge point and the field-side
@@ -100,6 +103,11 @@ __all__ = [
     "align_wheel",
     "align_rail",
     "align_profile",
+    "lateral_reference_warning",
+    "PLAUSIBLE_SH",
+    "PLAUSIBLE_SD",
+    "PLAUSIBLE_QR",
+    "START_INSIDE_MAX",
     "FLANGE_BACK_Y",
     "NOMINAL_GAUGE_POINT_Y",
     "GAUGE_DEPTH",
@@ -151,6 +159,17 @@ HEAD_MIN_SIDE_DROP = 0.5
 #: Most seams :func:`repair_stitches` repairs, and most overlapping points per seam.
 MAX_STITCH_SEAMS = 2
 MAX_STITCH_OVERLAP = 10
+#: Ranges of the flange measures of real wheels [mm] used by :func:`lateral_reference_warning`
+#: to doubt a lateral reference that could not be checked (EN 15313 limits with margin: new
+#: S1002 Sh 28, Sd 32.5, qR 10.8; the measured wheels of ../shared/data give Sh 27.7-28.0, Sd
+#: 30.1-36.2, qR 8.1-11.7).
+PLAUSIBLE_SH = (24.0, 40.0)
+PLAUSIBLE_SD = (20.0, 40.0)
+PLAUSIBLE_QR = (2.0, 20.0)
+#: Largest distance [mm] by which the data of a wheel may start inside the flange back
+#: (``y = -70``) when the flange back itself is not in the data: the measured wheels start
+#: 0.1-1.6 mm inside it (``avg_wheel.whl`` 1.55 mm, 15 mm up the rounding).
+START_INSIDE_MAX = 5.0
 #: Shifts smaller than this are not applied (the profile is already aligned) [mm].
 ALIGN_TOL = 1e-9
 #: Arc-length step of the dense curve samples used for alignment [mm].
@@ -923,6 +942,8 @@ def align_wheel(profile: Profile, *, flange_back_y: float = FLANGE_BACK_Y) -> Pr
        EN 13715); otherwise the lateral reference of the file is kept, and the step says so.
     2. Vertical: ``z`` is shifted so that ``z(0) = 0`` on the smooth curve (the tread
        reference at the taping line, ``methods.md`` §1.1).
+    3. A kept reference is checked for plausibility (:func:`lateral_reference_warning`);
+       an implausible one adds a ``"warning: ..."`` step (not an error).
 
     Raises
     ------
@@ -952,7 +973,68 @@ def align_wheel(profile: Profile, *, flange_back_y: float = FLANGE_BACK_Y) -> Pr
     dz = -float(profile.z_at(y0))
     zstep = f"tread reference: z(0) = {-dz:+.6f} mm on the smooth curve; shifted dz = {dz:+.6f} mm so that z(0) = 0"
     out = _shifted(profile, dy, 0.0, ystep)
-    return _shifted(out, 0.0, dz, zstep)
+    out = _shifted(out, 0.0, dz, zstep)
+    if not fb.present and math.isfinite(fb.y):
+        warning = lateral_reference_warning(out, flange_back_y=flange_back_y)
+        if warning:
+            out = replace(out, provenance=out.provenance.with_step(warning))
+    return out
+
+
+def lateral_reference_warning(profile: Profile, *, flange_back_y: float = FLANGE_BACK_Y) -> str | None:
+    """A warning sentence when the lateral reference of a wheel is probably wrong, else None.
+
+    When the flange back is not in the data (:func:`flange_back`), the alignment keeps
+    the file's lateral reference and nothing checks it: a file whose origin is 10 mm off
+    gives ``Sd`` 10 mm off, silently.  This plausibility check compares the flange
+    measures computed with the flange back at ``flange_back_y`` (``"frame"`` reference of
+    :func:`wrprofile.measures.wheel_measures`) with the ranges of real wheels
+    (:data:`PLAUSIBLE_SH`, :data:`PLAUSIBLE_SD`, :data:`PLAUSIBLE_QR`) and the start of the
+    data with the flange back (at most :data:`START_INSIDE_MAX` inside it).  Not an error:
+    real wheels may be odd; the sentence goes into the provenance and the CLI prints it.
+
+    Parameters
+    ----------
+    profile : Profile
+        A wheel in the canonical frame.
+    flange_back_y : float
+        Where the frame puts the flange back [mm] (-70).
+
+    Returns
+    -------
+    str or None
+        ``"warning: the lateral reference is probably wrong: ..."`` naming each implausible
+        value and the ways to fix it; None when the flange back is in the data (the
+        reference was checked by the alignment), there is no flange, or all is plausible.
+    """
+    from wrprofile import measures
+
+    if profile.kind != "wheel" or find_flange(profile.y, profile.z) is None:
+        return None
+    if flange_back(profile).present:
+        return None
+    problems = []
+    try:
+        m = measures.wheel_measures(profile, flange_back="frame", taping_line_offset=-flange_back_y)
+    except ProfileError as exc:
+        problems.append(f"the flange measures cannot be taken with the flange back at y = {flange_back_y:g} ({exc})")
+    else:
+        for name, value, (lo, hi) in (("Sd", m.flange_thickness, PLAUSIBLE_SD), ("Sh", m.flange_height, PLAUSIBLE_SH),
+                                      ("qR", m.qr, PLAUSIBLE_QR)):
+            if not lo <= value <= hi:
+                problems.append(f"{name} = {value:.1f} mm is implausible (real wheels: {lo:g}-{hi:g} mm)")
+    inside = float(profile.y[0]) - flange_back_y
+    if inside > START_INSIDE_MAX:
+        problems.append(f"the data start at y = {profile.y[0]:.2f}, {inside:.1f} mm inside the flange back at "
+                        f"y = {flange_back_y:g} (more than {START_INSIDE_MAX:g} mm)")
+    if not problems:
+        return None
+    return (
+        "warning: the lateral reference is probably wrong: " + "; ".join(problems) + ". The flange back is not in "
+        "the data, so the file's lateral reference was kept and every measure depends on it: declare the origin "
+        "(CSV header '# origin: flange back' when the file's y = 0 is the flange back; a MiniProf wheel has X = 0 "
+        f"there), shift the data so that the flange back is at y = {flange_back_y:g}, or measure the flange back face"
+    )
 
 
 def _refine_min_y(profile: Profile, s: np.ndarray, k: int) -> tuple[float, float]:

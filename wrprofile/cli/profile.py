@@ -3,7 +3,9 @@
 Prints what was detected and applied (format, units, kind, axis directions, point order,
 alignment — the provenance steps), the smoothing, the lateral range and the measures
 (wheels: Sh, Sd, qR, maximum flank angle; rails: head width, width 14 mm below the top,
-gauge point, highest point).  ``--json`` prints one JSON object.  ``--export OUT.csv``
+gauge point, highest point).  Warnings (a wheel's lateral reference that is probably wrong,
+:func:`wrprofile.convention.lateral_reference_warning`) go to stderr, one line each, and
+into the ``warnings`` list of the JSON.  ``--json`` prints one JSON object.  ``--export OUT.csv``
 writes the canonical CSV (``# key: value`` header, ``y_mm,z_mm``).
 """
 
@@ -106,6 +108,14 @@ def describe(profile) -> dict:
         "provenance_steps": list(prov.steps),
     }
     notes = []
+    warnings_ = [s for s in prov.steps if s.startswith("warning:")]
+    if profile.kind == "wheel" and not warnings_:  # e.g. read with --no-align: check the reference kept
+        from wrprofile.convention import lateral_reference_warning
+
+        w = lateral_reference_warning(profile)
+        if w:
+            warnings_.append(w)
+    out["warnings"] = warnings_
     if profile.kind == "wheel":
         keys = ("flange_height_mm", "flange_thickness_mm", "qr_mm", "max_flange_angle_deg", "flange_back_y_mm",
                 "flange_back_reference")
@@ -156,6 +166,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    import sys
+
     profile = load(args)
     d = describe(profile)
     if args.export:
@@ -163,6 +175,8 @@ def run(args) -> int:
 
         write_profile(profile, args.export, fmt="csv")
         d["export"] = str(args.export)
+    for w in d["warnings"]:  # never silent, also with --json (where they are the "warnings" list)
+        print(f"wrprofile: {w}", file=sys.stderr)
     if args.json:
         print(json.dumps(d, indent=1))
         return 0
