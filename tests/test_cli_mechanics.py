@@ -146,6 +146,29 @@ def test_cli_curving_bad_input(capsys):
     assert "positive" in run_error(capsys, ["curving", "--conicity", "0", "--curve-radius", "500000"])
 
 
+@pytest.mark.parametrize(
+    "extra, named",
+    [
+        (["--wheel", "S1002"], "--wheel"),
+        (["--no-roll", "--gauge", "1440"], "--gauge, --no-roll"),
+        (["--r0-left", "450"], "--r0-left"),
+        (["--flange-threshold-deg", "30"], "--flange-threshold-deg"),
+    ],
+)
+def test_cli_curving_conicity_rejects_pair_options(capsys, extra, named):
+    # `curving --conicity 0.05 --wheel S1002` used to drop --wheel silently
+    err = run_error(capsys, ["curving", "--conicity", "0.05", "--curve-radius", "500000"] + extra)
+    assert f"{named} cannot be used with it" in err and "use either --conicity" in err and "pair options" in err
+    # --r0 belongs to the linear formula and stays allowed
+    d = run_json(capsys, ["curving", "--conicity", "0.05", "--r0", "500", "--curve-radius", "500000", "--json"])
+    assert d["lateral_shift_mm"] == pytest.approx(15.0)
+
+
+def test_cli_klingel_conicity_rejects_pair_options(capsys):
+    err = run_error(capsys, ["klingel", "--conicity", "0.05", "--inclination", "1:20"])
+    assert "--inclination cannot be used with it" in err and "use either --conicity" in err
+
+
 def test_cli_klingel_methods_7_example(capsys):
     d = run_json(capsys, ["klingel", "--r0", "500", "--e0", "750", "--conicity", "0.05", "--speed-kmh", "160",
                           "--json"])

@@ -336,6 +336,26 @@ def test_regression_variants_warn_unconfirmed():
             equivalent_conicity(f, 2.0, method=m)
 
 
+def test_regression_weighted_result_names_its_identity_with_harmonic():
+    """The arcsine-weighted continuous fit is the first Fourier coefficient, i.e. HL (EN 15302:2021 Annex G)."""
+    with pytest.warns(UnconfirmedMethodWarning, match="equals the harmonic linearisation"):
+        res = conicity_function(_cone(0.1), [1.0, 2.0], method="regression-weighted")
+    assert any("equals the harmonic linearisation" in u for u in res.unconfirmed)
+
+
+def test_conicity_result_carries_the_jump_steps():
+    # a cone 2·0.1·y with steps of +0.5 mm at y = ±1.05 (explicit jumps)
+    y = np.round(np.arange(-5, 5 + 1e-9, 0.1), 10)
+    d = 0.2 * y + np.where(y > 1.05, 0.5, 0.0) - np.where(y < -1.05, 0.5, 0.0)
+    jy = np.array([-1.05, 1.05])
+    f = DeltaRFunction(y, d, jump_y=jy, jump_before=np.array([-0.21 - 0.5, 0.21]),
+                       jump_after=np.array([-0.21, 0.21 + 0.5]))
+    res = conicity_function(f, [1.0, 2.0])
+    np.testing.assert_allclose(res.jump_y, jy)
+    np.testing.assert_allclose(res.jump_step, [0.5, 0.5], atol=1e-12)
+    assert not res.jump_step.flags.writeable
+
+
 # ----------------------------------------------------------------------------- limits and errors
 def test_unsupported_amplitude_is_nan_with_warning_never_extrapolated():
     f = _cone(0.2, lo=-3.0, hi=5.0, n=81)

@@ -23,7 +23,7 @@ import pytest
 
 from wrprofile.cli import main
 from wrprofile.conicity import equivalent_conicity, max_supported_amplitude
-from wrprofile.errors import ConicityError, OutsideValidityWarning
+from wrprofile.errors import ConicityError, OutsideValidityWarning, UnconfirmedMethodWarning
 from wrprofile.selftest import (
     END_TO_END_AMPLITUDES,
     PROFILES_MARGIN_MM,
@@ -165,9 +165,18 @@ def test_cli_conicity_json_default_amplitudes_warn_beyond_table(tmp_path, capsys
     assert s["amplitudes_mm"] == [0.5, 8.0]
 
 
-def test_cli_conicity_from_pair_s1002_60e1(capsys):
+@pytest.fixture(scope="module")
+def s1002_table():
+    """The contact table of the default pair (S1002 on 60E1 at 1:40, roll, -10 ... 10 mm in 0.1 mm)."""
+    from wrprofile.assembly import Setup
+    from wrprofile.contact import contact_table
+
+    return contact_table(Setup.default(), np.round(np.arange(-10, 10 + 1e-9, 0.1), 10))
+
+
+def test_cli_conicity_from_pair_s1002_60e1(capsys, s1002_table):
     # S1002 on 60E1 at 1:40 (defaults): TG − SR = 1435 − (1360 + 2·32.5) = 10 mm -> 3 mm;
-    # the tread/flange-root jump near |y| = 0.23 mm (methods.md 2.2) is listed.
+    # the tread/flange-root jump near |y| = 0.23 mm (methods.md 2.2) is listed with its Δr step.
     assert main(["conicity", "--json", "--amplitudes=1:6:0.5"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["reference_amplitude_mm"] == 3.0
@@ -175,6 +184,109 @@ def test_cli_conicity_from_pair_s1002_60e1(capsys):
     jumps = np.array(s["jumps_y_mm"])
     assert np.any(np.abs(np.abs(jumps) - 0.23) < 0.05)
     assert 0.05 < s["tan_gamma_e_at_reference"] < 0.4
+    f = s1002_table.delta_r_function()
+    np.testing.assert_allclose([j["y_mm"] for j in s["jumps"]], f.jump_y, atol=1e-12)
+    np.testing.assert_allclose([j["delta_r_step_mm"] for j in s["jumps"]], f.jump_after - f.jump_before, atol=1e-12)
+
+
+def test_cli_conicity_prints_the_size_of_each_jump(capsys, s1002_table):
+    assert main(["conicity", "--amplitudes=1:6:0.5"]) == 0
+    out = capsys.readouterr().out
+    line = next(ln for ln in out.splitlines() if ln.startswith("Δr jumps"))
+    assert line.startswith("Δr jumps at y [mm] (step of Δr [mm]): ")
+    f = s1002_table.delta_r_function()
+    for y, d in zip(f.jump_y, f.jump_after - f.jump_before):
+        assert f"{y:+.4f} ({d:+.3f})" in line
+
+
+def test_cli_conicity_pair_radial_steering_and_rolling_radii_candidate(capsys, s1002_table):
+    """methods.md 4 through wrprofile.curving, and the 3.6 candidate Δr_before_flange / (2 r0 e0 / R)."""
+    from wrprofile.curving import curving_from_table
+
+    for radius_m in (None, 300.0):
+        argv = ["conicity", "--json", "--amplitudes=1:6:0.5"] + ([] if radius_m is None else ["--curve-radius-m", "300"])
+        assert main(argv) == 0
+        s = json.loads(capsys.readouterr().out)
+        c = s["curving"]
+        R = 500.0 if radius_m is None else radius_m
+        assert c["reference_curve_radius_m"] == R
+        r0, e0 = s["r0_mm"], s["e0_mm"]
+        assert c["delta_r_required_mm"] == pytest.approx(2 * r0 * e0 / (R * 1000))
+        for side in ("right", "left"):
+            d = c[f"{side}_outer"]
+            ref = curving_from_table(s1002_table, R * 1000, outer_rail=side)
+            assert d["delta_r_before_flange_mm"] == pytest.approx(ref.delta_r_before_flange, rel=1e-12)
+            assert d["flange_contact_y_mm"] == pytest.approx(ref.flange_contact_y, rel=1e-12)
+            assert d["min_radius_pure_rolling_m"] * 1000 == pytest.approx(2 * r0 * e0 / d["delta_r_before_flange_mm"])
+            # candidate coefficient = Δr available / Δr needed = R / R_min
+            assert d["rolling_radii_coefficient_candidate"] == pytest.approx(R / d["min_radius_pure_rolling_m"])
+        assert any(u.startswith("rolling-radii coefficient: definition unconfirmed") for u in s["unconfirmed"])
+    assert main(["conicity", "--amplitudes=1:6:0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "right rail outside: flange contact from y = +6.230 mm" in out
+    assert "rolling-radii coefficient (candidate, unconfirmed)" in out
+
+
+@pytest.mark.parametrize(
+    "extra, named",
+    [
+        (["--no-roll"], "--no-roll"),
+        (["--inclination", "1:20", "--gauge", "1440"], "--inclination, --gauge"),
+        (["--y=-5:5:0.1"], "--y"),
+        (["--rail", "60E1"], "--rail"),
+        (["--tolerance", "0.05"], "--tolerance"),
+        (["--curve-radius-m", "300"], "--curve-radius-m"),
+    ],
+)
+def test_cli_conicity_delta_r_rejects_pair_options(tmp_path, capsys, extra, named):
+    # these used to be accepted and ignored with --delta-r
+    p = _cone_table(tmp_path)
+    assert main(["conicity", "--delta-r", str(p)] + extra) == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert len(err) == 1 and f"{named} cannot be used with it" in err[0]
+    assert "use either --delta-r or the pair options" in err[0]
+
+
+def test_cli_conicity_delta_r_keeps_r0_for_klingel(tmp_path, capsys):
+    p = _cone_table(tmp_path, lam=0.1)
+    assert main(["conicity", "--delta-r", str(p), "--r0", "500", "--amplitudes=1:6:1", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["klingel_wavelength_at_reference_mm"] == pytest.approx(2 * np.pi * np.sqrt(750 * 500 / 0.1))
+
+
+@pytest.mark.parametrize("bad", [["--speed", "-5"], ["--speed", "nan"], ["--method", "harmonic", "--regression-step", "0.1"],
+                                 ["--method", "regression", "--regression-step", "0"]])
+def test_cli_conicity_bad_option_writes_nothing(tmp_path, capsys, bad):
+    # --speed -5 used to write the CSV before failing
+    p = _cone_table(tmp_path)
+    out = tmp_path / "sp.csv"
+    assert main(["conicity", "--delta-r", str(p), "--amplitudes=1:6:0.5", "-o", str(out)] + bad) == 2
+    assert not out.exists()
+    assert sorted(os.listdir(tmp_path)) == ["cone.csv"]
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_cli_conicity_regression_step_methods_3_4_e1(shared_data, capsys):
+    """methods.md 3.4: the unweighted regression on E1 at 3 mm gives 0.1785 (table points every 0.1 mm)."""
+    dr = shared_data / "en15302_2008" / "delta_r.csv"
+    base = ["conicity", "--delta-r", str(dr), "--case", "E1", "--reference-amplitude", "3", "--amplitudes=1:6:0.5",
+            "--method", "regression", "--json"]
+    with pytest.warns(UnconfirmedMethodWarning):
+        assert main(base + ["--regression-step", "0.1"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["tan_gamma_e_at_reference"] == pytest.approx(0.1785, abs=5e-5)
+    assert s["regression_step_mm"] == 0.1
+    with pytest.warns(UnconfirmedMethodWarning):
+        assert main(base) == 0
+    assert json.loads(capsys.readouterr().out)["tan_gamma_e_at_reference"] == pytest.approx(0.1771, abs=5e-5)
+
+
+def test_cli_conicity_regression_weighted_says_it_equals_harmonic(tmp_path, capsys):
+    p = _cone_table(tmp_path, lam=0.1)
+    with pytest.warns(UnconfirmedMethodWarning):
+        assert main(["conicity", "--delta-r", str(p), "--amplitudes=1:6:1", "--method", "regression-weighted"]) == 0
+    out = capsys.readouterr().out
+    assert "equals the harmonic linearisation" in out
 
 
 # ----------------------------------------------------------------------------- published benchmark

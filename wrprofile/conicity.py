@@ -116,7 +116,8 @@ _UNCONFIRMED_METHODS = {
     "regression": "the weighting of the EN 15302 regression is unconfirmed; 'regression' is the plain unweighted "
     "least-squares fit (methods.md 3.4)",
     "regression-weighted": "the weighting of the EN 15302 regression is unconfirmed; 'regression-weighted' uses the "
-    "arcsine weight 1/sqrt(yhat^2 - (y - y_c)^2) (methods.md 3.4)",
+    "arcsine weight 1/sqrt(yhat^2 - (y - y_c)^2) (methods.md 3.4); in this continuous form it equals the harmonic "
+    "linearisation (EN 15302:2021 Annex G) identically",
 }
 _BISECTION_STEPS = 64
 #: Δr values within this fraction of max|Δr| of zero are taken as exactly zero (rounding
@@ -891,6 +892,8 @@ class ConicityResult:
         Both candidates of :func:`nonlinearity_parameters` [1/mm].
     jump_y : ndarray
         Explicit Δr jump positions [mm].
+    jump_step : ndarray
+        Δr step of each jump, ``Δr(y_j⁺) − Δr(y_j⁻)`` [mm].
     max_amplitude : float
         Largest amplitude the Δr table supports [mm].
     r0, e0 : float
@@ -922,9 +925,10 @@ class ConicityResult:
     wavelength: np.ndarray
     unconfirmed: tuple[str, ...] = ()
     source: str = ""
+    jump_step: np.ndarray = ()
 
     def __post_init__(self):
-        for name in ("amplitude", "tan_gamma_e", "y_centre", "y_minus", "y_plus", "jump_y", "wavelength"):
+        for name in ("amplitude", "tan_gamma_e", "y_centre", "y_minus", "y_plus", "jump_y", "wavelength", "jump_step"):
             arr = np.array(getattr(self, name), dtype=float, copy=True)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -1033,6 +1037,7 @@ def conicity_function(
         tan_gamma_e_reference=float(tref[0]),
         nonlinearity=nl,
         jump_y=delta_r.jump_y,
+        jump_step=np.asarray(delta_r.jump_after, dtype=float) - np.asarray(delta_r.jump_before, dtype=float),
         max_amplitude=_max_amplitude(p),
         r0=float(r0),
         e0=float(e0),

@@ -22,9 +22,40 @@ from wrprofile.conicity import (
 )
 from wrprofile.errors import ConicityError, WrProfileError
 
-#: Pair options that make no sense together with ``--delta-r``.
-_PAIR_OPTIONS = ("wheel", "wheel_left", "wheel_right", "rail", "rail_left", "rail_right", "rail_origin_offset")
+#: Pair options still used with ``--delta-r`` (the nominal radii for Klingel).
+_DELTA_R_USES = ("r0", "r0_left", "r0_right")
 _KMH = 1e6 / 3600.0  # 1 km/h in mm/s
+#: Reference curve radius of the candidate rolling-radii coefficient [m] (``--curve-radius-m`` default).
+DEFAULT_CURVE_RADIUS_M = 500.0
+ROLLING_RADII_COEFFICIENT = (
+    "rolling-radii coefficient: definition unconfirmed (EN 15302:2021 10, methods.md 3.6); candidate: the Δr "
+    "available before flange contact divided by the Δr needed for pure rolling in the reference curve, "
+    "2 r0 e0 / R (methods.md 4); >= 1: the curve is negotiable in pure rolling"
+)
+
+
+def changed_pair_options(args, *, allowed=()) -> list[str]:
+    """The wheel/rail pair options (``add_pair_arguments``) given with a value other than their default.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of a command that has the pair options.
+    allowed : iterable of str
+        Destinations (``"r0"``) that the caller still uses and that are not reported.
+
+    Returns
+    -------
+    list of str
+        Option names such as ``"--no-roll"``, in the order of the pair options.
+    """
+    import argparse
+
+    probe = argparse.ArgumentParser(add_help=False)
+    add_pair_arguments(probe)
+    defaults = vars(probe.parse_args([]))
+    return [f"--{dest.replace('_', '-')}" for dest, default in defaults.items()
+            if dest not in allowed and hasattr(args, dest) and getattr(args, dest) != default]
 
 
 def register(sub) -> None:
@@ -53,6 +84,13 @@ def register(sub) -> None:
     g.add_argument("--reference-amplitude", type=float, metavar="MM", help="reference amplitude given directly [mm]")
     g.add_argument("--e0", type=float, metavar="MM",
                    help="half distance of the nominal contact points for Klingel [mm] (default: the pair's, 750)")
+    g.add_argument("--regression-step", type=float, metavar="MM",
+                   help="--method regression only: fit through Δr sampled every MM from the centre, as a table is "
+                        "fitted point by point (0.1 gives methods.md 3.4's 0.1785 for E1 at 3 mm; default: the "
+                        "continuous fit)")
+    g.add_argument("--curve-radius-m", type=float, metavar="M",
+                   help="pair route: reference curve radius [m] of the candidate rolling-radii coefficient "
+                        f"(default {DEFAULT_CURVE_RADIUS_M:g}; definition unconfirmed)")
     g.add_argument("--speed", type=float, metavar="KM/H", help="running speed for the Klingel frequency [km/h]")
     g.add_argument("-o", "--output", metavar="OUT.csv", help="write amplitude_mm,tan_gamma_e as CSV (atomic)")
     g.add_argument("--json", action="store_true", help="print the summary as one JSON object")
@@ -75,7 +113,34 @@ def _largest_step(f) -> dict | None:
     return {"y_from_mm": float(f.y[i]), "y_to_mm": float(f.y[i + 1]), "delta_r_change_mm": float(f.delta_r[i + 1] - f.delta_r[i])}
 
 
+def _validate(args) -> None:
+    """Every option check that needs no computation (before anything is written)."""
+    if args.speed is not None and not (math.isfinite(args.speed) and args.speed >= 0):
+        raise ConicityError(f"--speed {args.speed!r}: give a speed >= 0 in km/h")
+    if args.regression_step is not None:
+        if args.method != "regression":
+            raise ConicityError(f"--regression-step applies to --method regression only (got --method {args.method})")
+        if not (math.isfinite(args.regression_step) and args.regression_step > 0):
+            raise ConicityError(f"--regression-step {args.regression_step!r}: give a positive step [mm], e.g. 0.1")
+    if args.curve_radius_m is not None and not (math.isfinite(args.curve_radius_m) and args.curve_radius_m > 0):
+        raise ConicityError(f"--curve-radius-m {args.curve_radius_m!r}: give a positive curve radius [m], e.g. 500")
+    if args.delta_r:
+        clash = changed_pair_options(args, allowed=_DELTA_R_USES)
+        why = ""
+        if args.curve_radius_m is not None:
+            clash.append("--curve-radius-m")
+            why = " (--curve-radius-m needs the flange contact of a pair)"
+        if clash:
+            raise ConicityError(
+                f"--delta-r gives Δr directly; {', '.join(clash)} cannot be used with it: use either --delta-r or "
+                f"the pair options{why}"
+            )
+    elif args.case:
+        raise ConicityError("--case selects a case of a --delta-r table; it has no meaning for a wheel/rail pair")
+
+
 def run(args) -> int:
+    _validate(args)
     explicit = args.amplitudes is not None
     amps = parse_range(args.amplitudes, "--amplitudes") if explicit else default_amplitudes()
     if amps[0] <= 0:
@@ -84,9 +149,6 @@ def run(args) -> int:
     notes = []
     table = None
     if args.delta_r:
-        clash = [f"--{o.replace('_', '-')}" for o in _PAIR_OPTIONS if getattr(args, o, None) is not None]
-        if clash:
-            raise ConicityError(f"--delta-r gives Δr directly; {', '.join(clash)} cannot be used with it")
         f = read_delta_r(args.delta_r, case=args.case, amplitude=float(amps[-1]) if explicit else None)
         if args.r0_left is not None or args.r0_right is not None:
             r0 = 0.5 * ((args.r0_left or r0) + (args.r0_right or r0))
@@ -94,8 +156,6 @@ def run(args) -> int:
         play = args.tg_minus_sr
         source = {"delta_r_file": args.delta_r, "case": args.case}
     else:
-        if args.case:
-            raise ConicityError("--case selects a case of a --delta-r table; it has no meaning for a wheel/rail pair")
         table = table_from_args(args)
         f = table.delta_r_function()
         if explicit:
@@ -115,22 +175,52 @@ def run(args) -> int:
             except WrProfileError as exc:
                 notes.append(f"TG - SR could not be measured ({exc}); 3 mm assumed")
         source = {"setup": setup.describe(), "roll": "solved" if table.roll_used else "none"}
-    res = conicity_function(f, amps, method=args.method, tg_minus_sr=play,
+    res = conicity_function(f, amps, method=args.method, tg_minus_sr=play, regression_step=args.regression_step,
                             reference_amplitude_mm=args.reference_amplitude, r0=r0, e0=e0)
+    s = summary(res, source=source, notes=notes, speed_kmh=args.speed, delta_r=f, table=table)
+    if args.regression_step is not None:
+        s["regression_step_mm"] = float(args.regression_step)
+    if table is not None:
+        radius_m = DEFAULT_CURVE_RADIUS_M if args.curve_radius_m is None else float(args.curve_radius_m)
+        s["curving"] = curving_summary(table, radius_m)
+        s["unconfirmed"].append(ROLLING_RADII_COEFFICIENT)
     if args.output:
         from wrprofile._atomic import atomic_write_text
 
         lines = ["amplitude_mm,tan_gamma_e"]
         lines += [f"{a:.10g},{'' if not np.isfinite(t) else format(t, '.10g')}" for a, t in zip(res.amplitude, res.tan_gamma_e)]
         atomic_write_text(args.output, "\n".join(lines) + "\n")
-    s = summary(res, source=source, notes=notes, speed_kmh=args.speed, delta_r=f, table=table)
-    if args.output:
         s["output"] = args.output
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
     _print(s, res)
     return 0
+
+
+def curving_summary(table, curve_radius_m: float) -> dict:
+    """Radial steering of a pair (``methods.md`` §4 via :mod:`wrprofile.curving`) and the candidate
+    rolling-radii coefficient (``methods.md`` §3.6, unconfirmed) for a reference curve [m].
+
+    For each outer rail: where flange contact starts (contact angle above 45°), the Δr
+    available before it, the smallest radius negotiable in pure rolling, and
+    ``Δr_before_flange / Δr_req(R)`` with ``Δr_req = 2 r0 e0 / R``.
+    """
+    from wrprofile.curving import DEFAULT_FLANGE_THRESHOLD, curving_from_table
+
+    radius = 1000.0 * float(curve_radius_m)
+    out = {"flange_threshold_deg": math.degrees(DEFAULT_FLANGE_THRESHOLD), "reference_curve_radius_m": float(curve_radius_m)}
+    for side in ("right", "left"):
+        c = curving_from_table(table, radius, outer_rail=side)
+        ratio = c.delta_r_before_flange / float(c.delta_r_required)
+        out["delta_r_required_mm"] = float(c.delta_r_required)
+        out[f"{side}_outer"] = {
+            "flange_contact_y_mm": _num(c.flange_contact_y),
+            "delta_r_before_flange_mm": _num(c.delta_r_before_flange),
+            "min_radius_pure_rolling_m": _num(c.min_radius_pure_rolling / 1000.0),
+            "rolling_radii_coefficient_candidate": _num(ratio),
+        }
+    return out
 
 
 def read_delta_r(path, *, case=None, amplitude=None):
@@ -159,6 +249,7 @@ def summary(res, *, source: dict, notes=(), speed_kmh=None, delta_r=None, table=
         "tan_gamma_e_at_reference": _num(res.tan_gamma_e_reference),
         "nonlinearity_per_mm": {k: _num(v) for k, v in res.nonlinearity.items()},
         "jumps_y_mm": [float(v) for v in res.jump_y],
+        "jumps": [{"y_mm": float(y), "delta_r_step_mm": float(d)} for y, d in zip(res.jump_y, res.jump_step)],
         "r0_mm": res.r0,
         "e0_mm": res.e0,
         "klingel_wavelength_at_reference_mm": ref_l,
@@ -198,14 +289,28 @@ def _print(s: dict, res) -> None:
     fmt = lambda v: "n/a" if v is None else f"{round(v, 6) + 0.0:+.4f} 1/mm"  # noqa: E731
     print(f"nonlinearity parameter (slope of tan γe over 2..4 mm): two-point {fmt(nl['two-point'])}, "
           f"regression {fmt(nl['regression'])}")
-    if s["jumps_y_mm"]:
-        print("Δr jumps at y = " + ", ".join(f"{v:+.4f}" for v in s["jumps_y_mm"]) + " mm")
+    if s["jumps"]:
+        print("Δr jumps at y [mm] (step of Δr [mm]): "
+              + ", ".join(f"{j['y_mm']:+.4f} ({j['delta_r_step_mm']:+.3f})" for j in s["jumps"]))
     else:
         print("no explicit Δr jumps" + (" (a table smears a jump over one cell)" if "delta_r_file" in s else ""))
     step = s.get("largest_delta_r_step")
     if step:
         print(f"largest Δr change in one cell: {step['delta_r_change_mm']:+.4f} mm between y = {step['y_from_mm']:g} "
               f"and {step['y_to_mm']:g} mm")
+    c = s.get("curving")
+    if c:
+        fmt_v = lambda v, f: "n/a" if v is None else format(v, f)  # noqa: E731
+        print(f"radial steering (methods.md 4; flange contact from a contact angle above {c['flange_threshold_deg']:g}°), "
+              f"reference curve {c['reference_curve_radius_m']:g} m needing Δr = {c['delta_r_required_mm']:.4f} mm:")
+        for side in ("right", "left"):
+            d = c[f"{side}_outer"]
+            print(f"  {side} rail outside: flange contact from y = {fmt_v(d['flange_contact_y_mm'], '+.3f')} mm, "
+                  f"Δr available before it {fmt_v(d['delta_r_before_flange_mm'], '.4f')} mm, smallest radius in pure "
+                  f"rolling {fmt_v(d['min_radius_pure_rolling_m'], '.1f')} m, rolling-radii coefficient (candidate, "
+                  f"unconfirmed) {fmt_v(d['rolling_radii_coefficient_candidate'], '.3f')}")
+    if s.get("regression_step_mm") is not None:
+        print(f"regression through Δr sampled every {s['regression_step_mm']:g} mm from the centre")
     for u in s["unconfirmed"]:
         print(f"unconfirmed choice: {u}")
     for n in s["notes"]:

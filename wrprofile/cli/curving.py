@@ -72,6 +72,14 @@ def run(args) -> int:
     radii = _radii(args)
     single = len(radii) == 1
     if args.conicity is not None:
+        from wrprofile.cli.conicity import changed_pair_options
+
+        clash = changed_pair_options(args, allowed=("r0",))
+        if args.flange_threshold_deg != 45.0:
+            clash.append("--flange-threshold-deg")
+        if clash:
+            raise SetupError(f"--conicity gives the linear formula; {', '.join(clash)} cannot be used with it: use "
+                             "either --conicity (with --r0, --e0) or the pair options")
         r0 = args.r0 if args.r0 is not None else 460.0
         e0 = args.e0 if args.e0 is not None else 750.0
         from wrprofile.errors import ConicityError

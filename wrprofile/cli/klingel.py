@@ -69,6 +69,12 @@ def run(args) -> int:
 
     speed = _speed(args)
     if args.conicity is not None:
+        from wrprofile.cli.conicity import changed_pair_options
+
+        clash = changed_pair_options(args, allowed=("r0",))
+        if clash:
+            raise SetupError(f"--conicity gives the conicity directly; {', '.join(clash)} cannot be used with it: use "
+                             "either --conicity (with --r0, --e0) or the pair options")
         lam = np.asarray(args.conicity, dtype=float)
         bad = ~(np.isfinite(lam) & (lam > 0))
         if bad.any():
