@@ -73,7 +73,8 @@ JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
 ROLL_TOL = 1e-8
 STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
-LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only polish the known candidates (r0 * 1e-4 = 0.05 mm)  # [mm] |δ_R - δ_L| at convergence
+VERIFY_MARGIN = 0.012  # [mm] above the coarse-grid error h^2 / (8 R) = 0.0096 mm (h = 1 mm, R = 13 mm)
+LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only re-search near the known candidates (r0 * 1e-4 = 0.05 mm)
 _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
 _SIDES = ("left", "right")
@@ -101,6 +102,7 @@ class _Side:
     yr_tab: np.ndarray  # rail surface in the track frame, y increasing
     zr_tab: np.ndarray
     sr_tab: np.ndarray  # rail arc length at yr_tab
+    analytic: bool  # both profiles sampled from exact definitions
     sr_lo: float  # arc-length range of the rail's graph part
     sr_hi: float
     dzr_tab: np.ndarray  # forward differences of zr_tab
@@ -142,7 +144,7 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     zr = np.interp(yr, yt, zt)
     sr = np.interp(yr, yt, s)
     return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
-                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr,
+                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr, bool(wheel.analytic and rail.analytic),
                  float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
 
 
@@ -332,24 +334,47 @@ class _SideState:
             getattr(self, f.name)[rows] = getattr(other, f.name)
 
 
+LOCAL_COARSE = 2  # coarse points either side of a known candidate searched again
+
+
+def _local_coarse(sd: _Side, sw, y, c, s) -> np.ndarray:
+    """Coarse local minimum of the gap near wheel arc lengths ``sw``: wheel canonical ``u``."""
+    u_prev = np.interp(sw, sd.sw_tab, sd.u_tab)
+    i0 = np.rint((u_prev - sd.u_coarse[0]) / (sd.u_coarse[1] - sd.u_coarse[0])).astype(np.intp)
+    idx = np.clip(i0[:, None] + np.arange(-LOCAL_COARSE, LOCAL_COARSE + 1), 0, sd.u_coarse.size - 1)
+    g = _gap(sd, sd.u_coarse[idx], sd.zw_coarse[idx], y[:, None], c[:, None], s[:, None])
+    return sd.u_coarse[idx[np.arange(idx.shape[0]), np.argmin(g, axis=1)]]
+
+
 def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) -> _SideState:
     """Contact on one side at shifts ``y`` and roll ``phi``.
 
-    Without ``prev`` a full search (coarse, fine, polish); with ``prev`` only the polish
-    of the previous candidates (used once the roll angle has nearly converged).
+    Without ``prev`` a full search (coarse, fine, polish); with ``prev`` the coarse search
+    only within ``LOCAL_COARSE`` points of each previous candidate, then fine and polish as
+    in the full search, so the result does not depend on where the iteration came from
+    (used once the roll angle has nearly converged).
     """
     c, s = np.cos(phi), np.sin(phi)
     if prev is None:
         idx, keep = _candidates(sd, y, c, s, tolerance)
         rk, ck = np.nonzero(keep)
-        u = _fine(sd, sd.u_coarse[idx[rk, ck]], y[rk], c[rk], s[rk])
-        sw0, sr0 = _start(sd, u, y[rk], c[rk], s[rk])
-        iterations = 4
+        uc = sd.u_coarse[idx[rk, ck]]
     else:
         keep = prev.keep
         rk, ck = np.nonzero(keep)
-        sw0, sr0 = prev.sw[rk, ck], prev.sr[rk, ck]
-        iterations = 3
+    if prev is not None and sd.analytic:
+        # exact definitions have one stationary point per basin: polishing the previous
+        # point is enough (and keeps the S1002/60E1 sweep fast)
+        sw0, sr0, iterations = prev.sw[rk, ck], prev.sr[rk, ck], 3
+    else:
+        # measured profiles can be wavy (micro-minima of the gap in near-conformal
+        # basins): search again around the candidate, so the point found does not
+        # depend on the path of the iteration
+        if prev is not None:
+            uc = _local_coarse(sd, prev.sw[rk, ck], y[rk], c[rk], s[rk])
+        u = _fine(sd, uc, y[rk], c[rk], s[rk])
+        sw0, sr0 = _start(sd, u, y[rk], c[rk], s[rk])
+        iterations = 4
     swk, srk, gk, (wyk, wzk, tyk, tzk) = _polish(sd, sw0, sr0, y[rk], c[rk], s[rk], iterations)
     shape = keep.shape
     sw, sr, gap = np.zeros(shape), np.zeros(shape), np.full(shape, np.inf)
@@ -368,7 +393,7 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
     return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
 
 
-def _solve(sides, y, roll: bool, tolerance, phi0=None):
+def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0):
     """Both sides for shifts ``y``: roll angle and side states.
 
     Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ``) inside the bracket
@@ -385,13 +410,16 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
     sr_ = _solve_side(R, y, phi, tolerance)
     if not roll:
         return phi, sl, sr_
-    lo, hi = np.full(n, -0.1), np.full(n, 0.1)
+    if bracket is None:
+        lo, hi = np.full(n, -0.1), np.full(n, 0.1)
+    else:  # a given bracket of one equilibrium (see _lowest_equilibrium)
+        lo, hi = (np.array(b, dtype=float, copy=True) for b in bracket)
     flo, fhi = np.full(n, np.nan), np.full(n, np.nan)
     side_prev = np.zeros(n, dtype=np.int8)  # which bracket end moved last (+1 lo, -1 hi)
     f_prev = np.full(n, np.inf)
     active = np.arange(n)
     cur_l, cur_r = sl, sr_
-    for it in range(80):
+    for it in range(120):
         pa = phi[active]
         f = cur_r.delta - cur_l.delta
         fp = cur_r.ddelta - cur_l.ddelta
@@ -424,6 +452,8 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
         use_newton = np.isfinite(newton) & (newton > la) & (newton < ha) & ~stall
         new = np.where(use_newton, newton, falsi)
         new = np.where((new > la) & (new < ha), new, 0.5 * (la + ha))
+        if it >= 40:  # slow progress (a discontinuity of f): plain bisection converges surely
+            new = 0.5 * (la + ha)
         f_prev[active] = np.abs(f)
         done |= (np.abs(new - pa) < 1e-15) | (ha - la < 1e-14)
         if _DEBUG:  # pragma: no cover
@@ -446,6 +476,17 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None):
         cur_l, cur_r = _concat(parts_l), _concat(parts_r)
     else:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at {active.size} shift(s), e.g. y = {y[active[0]]:.4f} mm")
+    # The polish-only iterations follow the candidates found at the start; if the roll moved
+    # far from there, another basin may now be lower.  The coarse grid (error below
+    # VERIFY_MARGIN) shows it; such rows are solved again from a full search at their roll.
+    wrong = (_coarse_delta(L, y, phi) < sl.delta - VERIFY_MARGIN) | (_coarse_delta(R, y, phi) < sr_.delta - VERIFY_MARGIN)
+    if wrong.any() and depth < 2:
+        rows = np.flatnonzero(wrong)
+        b = None if bracket is None else (bracket[0][rows], bracket[1][rows])
+        p2, l2, r2 = _solve(sides, y[rows], True, tolerance, phi[rows], b, depth + 1)
+        phi[rows] = p2
+        sl.put(rows, l2)
+        sr_.put(rows, r2)
     return phi, sl, sr_
 
 
@@ -712,6 +753,88 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     return out
 
 
+def _may_have_several_equilibria(sides) -> bool:
+    """Whether ``f(φ) = δ_R - δ_L`` can rise somewhere, i.e. have more than one root.
+
+    On a branch (one contact basin per side) ``f' = d_R - d_L`` with
+    ``d = -tanθ z_t - (y_t - y)`` (:func:`_solve`): on the tread ``d_R ≈ -e0``,
+    ``d_L ≈ +e0``, and a flank of slope ``s`` at radius ``r`` gives ``d ≈ s r - e0``.
+    ``f'`` can become positive only on a flank steeper than ``s = 2 e0 / r``
+    (72° for r0 = 460 mm, e0 = 750 mm): S1002's 70° flank cannot, worn flanks of 74-78°
+    can.  A 10 % margin is kept.
+    """
+    for sd in sides:
+        slope = -np.diff(sd.zw_tab) / np.diff(sd.u_tab)  # flank rising towards the flange: slope > 0
+        k = int(np.argmax(slope))
+        if slope[k] * (sd.r0 + sd.zw_tab[k]) > 0.9 * (sides[0].e + sides[1].e):
+            return True
+    return False
+
+
+#: Roll offsets scanned for other equilibria around a solution [rad] (a wavy worn flank
+#: gives roots of f only 1e-3 rad apart, e.g. CONTACT's Car7216_0001r.whl at y = -5.2 mm).
+ROLL_SCAN = np.linspace(-0.008, 0.008, 65)
+
+
+def _coarse_delta(sd: _Side, y, phi) -> np.ndarray:
+    """Minimum coarse-grid gap per row (wheelset centre at z = 0) [mm]: for scanning only."""
+    c, s = np.cos(phi), np.sin(phi)
+    sl = _coarse_slice(sd, y, c, s)
+    g = _gap(sd, sd.u_coarse[None, sl], sd.zw_coarse[None, sl], y[:, None], c[:, None], s[:, None])
+    return np.min(g, axis=1)
+
+
+def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
+    """Where ``f(φ)`` has several stable roots, take the one with the lowest wheelset.
+
+    With flanks steeper than about 72° (:func:`_may_have_several_equilibria`) the
+    wheelset can rest both on the tread/flange root and higher up the flank.  The rigid
+    wheelset under its load takes the configuration with the lowest centre, i.e. the
+    largest ``min(δ_L, δ_R)`` (``z`` down).  For every shift, ``f`` and
+    ``min(δ_L, δ_R)`` are scanned over ``ROLL_SCAN`` around the solution on the coarse grid;
+    where a stable root (``f`` falling through 0) with a lower wheelset exists, the row is
+    solved again inside that bracket.  Without steep flanks nothing is scanned.
+    """
+    L, R = sides
+    suspect = np.arange(y.size)
+    P = phi[suspect, None] + ROLL_SCAN[None, :]
+    Y = np.repeat(y[suspect], ROLL_SCAN.size)
+    dl = _coarse_delta(L, Y, P.ravel()).reshape(P.shape)
+    dr = _coarse_delta(R, Y, P.ravel()).reshape(P.shape)
+    f, g = dr - dl, np.minimum(dl, dr)
+    stable = (f[:, :-1] > 0) & (f[:, 1:] <= 0)
+    # height of the wheelset at each stable crossing (linear in the cell)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(f[:, :-1] / (f[:, :-1] - f[:, 1:]), 0.0, 1.0)
+    gc = np.where(stable, g[:, :-1] + t * (g[:, 1:] - g[:, :-1]), -np.inf)
+    best = np.argmax(gc, axis=1)
+    has = np.isfinite(gc[np.arange(suspect.size), best])
+    lo, hi = P[np.arange(suspect.size), best], P[np.arange(suspect.size), best + 1]
+    cur = phi[suspect]
+    move = has & ((cur < lo - 1e-9) | (cur > hi + 1e-9))
+    # the current root is kept unless the other one is clearly lower (beyond the coarse error)
+    g_cur = np.minimum(sl.delta[suspect], sr.delta[suspect])
+    move &= gc[np.arange(suspect.size), best] > g_cur + 2 * COARSE_MARGIN
+    if not move.any():
+        return phi, sl, sr
+    rows = suspect[move]
+    try:
+        p2, sl2, sr2 = _solve(sides, y[rows], True, tolerance, 0.5 * (lo[move] + hi[move]), (lo[move], hi[move]))
+    except ContactError:  # the coarse bracket held no exact root: keep the solution found
+        return phi, sl, sr
+    lower = (np.minimum(sl2.delta, sr2.delta) > np.minimum(sl.delta[rows], sr.delta[rows])) & (
+        np.abs(sr2.delta - sl2.delta) < 1e3 * ROLL_TOL)  # a genuine root, not a collapsed bracket
+    if not lower.any():
+        return phi, sl, sr
+    rows, p2 = rows[lower], p2[lower]
+    sl2, sr2 = sl2.take(np.flatnonzero(lower)), sr2.take(np.flatnonzero(lower))
+    phi = phi.copy()
+    phi[rows] = p2
+    sl.put(rows, sl2)
+    sr.put(rows, sr2)
+    return phi, sl, sr
+
+
 def _evaluate(sides, y, roll, tolerance, phi0=None):
     """Solve the contact at shifts ``y``; returns roll, both side states and both sides' quantities.
 
@@ -724,6 +847,20 @@ def _evaluate(sides, y, roll, tolerance, phi0=None):
         phi_seed, _, _ = _solve(sides, y[seed], roll, tolerance)
         phi0 = np.interp(y, y[seed], phi_seed)
     phi, sl, sr = _solve(sides, y, roll, tolerance, phi0)
+    if roll and _may_have_several_equilibria(sides):
+        # several roots possible: also solve from the level wheelset and keep, per shift,
+        # the genuine root with the lower wheelset; then scan for others
+        if phi0 is not None:
+            pb, lb, rb = _solve(sides, y, roll, tolerance)
+            better = (np.abs(rb.delta - lb.delta) < 1e3 * ROLL_TOL) & (
+                np.minimum(lb.delta, rb.delta) > np.minimum(sl.delta, sr.delta) + 1e-9)
+            if better.any():
+                rows = np.flatnonzero(better)
+                phi = phi.copy()
+                phi[rows] = pb[rows]
+                sl.put(rows, lb.take(rows))
+                sr.put(rows, rb.take(rows))
+        phi, sl, sr = _lowest_equilibrium(sides, y, phi, sl, sr, tolerance)
     ql = _quantities(sides[0], sl, y, phi, tolerance)
     qr = _quantities(sides[1], sr, y, phi, tolerance)
     return phi, sl, sr, ql, qr
