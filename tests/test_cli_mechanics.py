@@ -82,6 +82,24 @@ def test_cli_hertz_bad_input_exit_2(capsys, argv, match):
     assert match in line
 
 
+def test_cli_hertz_line_contact_message(capsys):
+    line = run_error(capsys, ["hertz", "--rx1", "460", "--ry1", "inf", "--ry2", "inf", "--normal-force", "60000"])
+    assert "B = 0: a line contact" in line and "concave" not in line
+
+
+def test_cli_hertz_names_the_interpolation(capsys):
+    argv = ["hertz", "--rx1", "460", "--ry1", "300", "--ry2", "300", "--normal-force", "60000"]
+    d = run_json(capsys, argv + ["--json"])
+    assert d["method"] == "table"
+    assert d["method_description"].startswith("table (the methods.md 5 table, log-log interpolation")
+    assert "'table-linear' is the linear interpolation in θ that methods.md 5 prescribes" in d["method_description"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "method: table (the methods.md 5 table, log-log interpolation" in out.splitlines()[-1]
+    d = run_json(capsys, argv + ["--method", "table-linear", "--json"])
+    assert "interpolated linearly in θ, as methods.md 5 prescribes" in d["method_description"]
+
+
 def test_cli_hertz_radius_not_a_number_exit_2(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["hertz", "--rx1", "abc", "--ry1", "300", "--normal-force", "1"])
@@ -99,6 +117,7 @@ def test_cli_hertz_along_pair_writes_csv(capsys, tmp_path):
     with pytest.warns(Warning):
         code = main(["hertz", "--wheel-load", "110400", "--y=-8:8:1", "-o", str(out)])
     assert code == 0
+    assert "method: table (the methods.md 5 table, log-log interpolation" in capsys.readouterr().out
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 17

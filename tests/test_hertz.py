@@ -14,6 +14,7 @@ from scipy.special import ellipe
 
 from wrprofile.errors import HertzError, OutsideValidityWarning
 from wrprofile.hertz import (
+    HERTZ_METHOD_DESCRIPTIONS,
     HERTZ_METHODS,
     HERTZ_TABLE,
     HertzFlag,
@@ -228,6 +229,35 @@ def test_bad_input_raises_hertz_error(kwargs, match):
     with pytest.raises(HertzError, match=match):
         hertz_contact(**args)
     assert issubclass(HertzError, ValueError)
+
+
+@pytest.mark.parametrize(
+    "radii, match, wrong",
+    [
+        # r_y1 = r_y2 = inf: B = 0, a cylinder on a plane -- used to blame a concave radius nobody gave
+        (dict(r_y1=np.inf, r_y2=np.inf), r"both lateral radii are infinite \(r_y1 = r_y2 = inf\), so B = 0: a line "
+                                         "contact", "tighter"),
+        (dict(r_x1=np.inf, r_x2=np.inf), r"both rolling-direction radii are infinite .* so A = 0: a line contact",
+         "tighter"),
+        (dict(r_y1=-300.0, r_y2=np.inf), r"r_y1 = -300 mm is concave against a straight r_y2 = inf", "tighter"),
+        (dict(r_y1=300.0, r_y2=-300.0), r"the concave r_y2 = -300 mm is tighter than \(or equal to\) the convex "
+                                        r"r_y1 = 300 mm: a conformal contact", "line contact"),
+    ],
+)
+def test_non_hertzian_radii_give_the_right_reason(radii, match, wrong):
+    args = dict(normal_force=60000.0, r_x1=460.0, r_y1=300.0, r_x2=np.inf, r_y2=300.0)
+    args.update(radii)
+    with pytest.raises(HertzError, match=match) as exc:
+        hertz_contact(**args)
+    assert wrong not in str(exc.value)
+
+
+def test_method_descriptions_name_the_interpolation():
+    """Every method is described; 'table' says it is log-log, not the linear interpolation of methods.md 5."""
+    assert set(HERTZ_METHOD_DESCRIPTIONS) == set(HERTZ_METHODS)
+    assert "log-log interpolation" in HERTZ_METHOD_DESCRIPTIONS["table"]
+    assert "'table-linear' is the linear interpolation" in HERTZ_METHOD_DESCRIPTIONS["table"]
+    assert "linearly in θ" in HERTZ_METHOD_DESCRIPTIONS["table-linear"]
 
 
 def test_table_method_outside_its_range_names_exact():

@@ -65,6 +65,7 @@ from wrprofile.errors import HertzError, OutsideValidityWarning
 __all__ = [
     "HertzMethod",
     "HERTZ_METHODS",
+    "HERTZ_METHOD_DESCRIPTIONS",
     "TableInterpolation",
     "TABLE_INTERPOLATIONS",
     "LoadSharing",
@@ -101,6 +102,14 @@ HertzMethod = Literal["table", "table-linear", "exact"]
 #: ``"table-linear"`` -- the same table, linear interpolation in θ (the textbook's way);
 #: ``"exact"`` -- the elliptic-integral solution.
 HERTZ_METHODS: tuple[str, ...] = ("table", "table-linear", "exact")
+
+#: What each value of :data:`HERTZ_METHODS` computes, as printed next to it in the output.
+HERTZ_METHOD_DESCRIPTIONS: dict[str, str] = {
+    "table": "table (the methods.md 5 table, log-log interpolation: ln m, ln n linear in ln tan(θ/2); "
+             "'table-linear' is the linear interpolation in θ that methods.md 5 prescribes)",
+    "table-linear": "table-linear (the methods.md 5 table interpolated linearly in θ, as methods.md 5 prescribes)",
+    "exact": "exact (Hertz's elliptic-integral solution, Johnson 1985 4.2)",
+}
 
 TableInterpolation = Literal["log", "linear"]
 #: Interpolation of the coefficient table (:func:`hertz_coefficients_table`).
@@ -380,7 +389,9 @@ def hertz_coefficients(theta, *, method: HertzMethod = "table") -> tuple[np.ndar
     theta : array_like
         Hertz angle [rad].
     method : {"table", "table-linear", "exact"}
-        ``"table"``: the table of ``methods.md`` §5 with logarithmic interpolation;
+        ``"table"``: the table of ``methods.md`` §5 with log-log interpolation
+        (``ln m``, ``ln n`` linear in ``ln tan(θ/2)``; ``methods.md`` prescribes linear
+        interpolation, which is ``"table-linear"``, see :data:`HERTZ_METHOD_DESCRIPTIONS`);
         ``"table-linear"``: the same table interpolated linearly in ``θ``;
         ``"exact"``: elliptic-integral solution (:func:`hertz_coefficients_exact`).
         See :func:`hertz_coefficients_table` for the accuracy of the two interpolations.
@@ -641,10 +652,30 @@ def _check_forces_and_radii(normal_force, r_x1, r_y1, r_x2, r_y2) -> None:
     bad = ~((A > 0) & (B > 0))
     if np.any(bad):
         i = np.flatnonzero(bad.ravel())[0]
+        radii = [np.broadcast_to(np.asarray(r, dtype=float), A.shape).ravel()[i] for r in (r_x1, r_y1, r_x2, r_y2)]
+        if not A.ravel()[i] > 0:
+            why = _not_hertzian("rolling-direction", "r_x1", radii[0], "r_x2", radii[2], "A")
+        else:
+            why = _not_hertzian("lateral", "r_y1", radii[1], "r_y2", radii[3], "B")
         raise HertzError(
             f"curvature sums A = {A.ravel()[i]:.6g} 1/mm, B = {B.ravel()[i]:.6g} 1/mm: Hertz needs A > 0 and B > 0; "
-            "the concave radius is tighter than (or equal to) the convex one, a conformal contact"
+            + why
         )
+
+
+def _not_hertzian(direction: str, n1: str, r1: float, n2: str, r2: float, total: str) -> str:
+    """Why a curvature sum ``½(1/r1 + 1/r2)`` is not positive (neither radius both-concave here)."""
+    if math.isinf(r1) and math.isinf(r2):
+        return (f"both {direction} radii are infinite ({n1} = {n2} = inf), so {total} = 0: a line contact (a "
+                "cylinder on a plane or two cylinders with parallel axes), outside Hertz's point contact; give the "
+                "finite radius of one body")
+    concave, convex = (r1, r2) if r1 < 0 else (r2, r1)
+    cname, vname = (n1, n2) if r1 < 0 else (n2, n1)
+    if math.isinf(convex):
+        return (f"{cname} = {concave:g} mm is concave against a straight {vname} = inf: a hollow on a flat surface "
+                "touches at the rims of the hollow, not at one point (no Hertzian contact)")
+    return (f"the concave {cname} = {concave:g} mm is tighter than (or equal to) the convex {vname} = {convex:g} mm: "
+            "a conformal contact")
 
 
 def hertz_contact(

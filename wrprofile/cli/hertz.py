@@ -68,8 +68,10 @@ def register(sub) -> None:
     m.add_argument("--poisson-rail", type=float, metavar="NU",
                    help=f"Poisson's ratio of the rail (default {STEEL_POISSON_RATIO:g})")
     m.add_argument("--method", choices=HERTZ_METHODS, default="table",
-                   help="m, n from the table of methods.md 5 (log interpolation, default), the same table "
-                        "interpolated linearly in theta (table-linear), or the exact elliptic-integral solution")
+                   help="m, n from the table of methods.md 5 interpolated log-log in tan(θ/2) (table, default; "
+                        "methods.md prescribes linear interpolation, which is up to 8 %% off between 10° and 20°), "
+                        "the same table interpolated linearly in θ as methods.md 5 says (table-linear), or the exact "
+                        "elliptic-integral solution (exact)")
     m.add_argument("--friction", type=float, metavar="MU", help="friction coefficient: reports the available μN [N]")
     add_pair_arguments(p)
     s = p.add_argument_group("along a wheel/rail pair")
@@ -99,12 +101,23 @@ def _poisson(args) -> tuple[float, float]:
     return pw, pr
 
 
+def _method_fields(method: str) -> dict:
+    """``method`` (the option value) and ``method_description`` (what it computes)."""
+    from wrprofile.hertz import HERTZ_METHOD_DESCRIPTIONS
+
+    return {"method": method, "method_description": HERTZ_METHOD_DESCRIPTIONS[method]}
+
+
 def _emit(data: dict, as_json: bool) -> None:
     if as_json:
         print(json.dumps(data, indent=2, allow_nan=False))
         return
     for k, v in data.items():
-        if isinstance(v, float):
+        if k == "method_description":
+            continue
+        if k == "method" and "method_description" in data:
+            v = data["method_description"]
+        elif isinstance(v, float):
             v = f"{v:.6g}"
         print(f"{k}: {v}")
 
@@ -138,7 +151,7 @@ def _run_hand(args) -> int:
         "theta_deg": math.degrees(float(r.hertz_angle)), "m": float(r.m), "n": float(r.n),
         "normal_force_n": float(r.normal_force),
         "curvature_sum_a_per_mm": float(r.curvature_sum_a), "curvature_sum_b_per_mm": float(r.curvature_sum_b),
-        "combined_modulus_mpa": float(r.modulus), "method": r.method,
+        "combined_modulus_mpa": float(r.modulus), **_method_fields(r.method),
     }
     if args.friction is not None:
         data["friction"] = float(args.friction)
@@ -190,7 +203,7 @@ def _run_pair(args) -> int:
         invalid="nan" if args.nan_invalid else "keep",
     )
     text = _csv_text(res.columns())
-    summary = {"n_shifts": int(res.y.size), "method": res.method, "load_sharing": res.load_sharing,
+    summary = {"n_shifts": int(res.y.size), **_method_fields(res.method), "load_sharing": res.load_sharing,
                "flange_threshold_deg": args.flange_threshold_deg, "curvature_tolerance": args.curvature_tolerance}
     for name in ("left", "right", "secondary_left", "secondary_right"):
         r = res.point(name)
@@ -211,6 +224,7 @@ def _run_pair(args) -> int:
             flagged = sum(int(np.count_nonzero(res.point(n).flag & ~1)) for n in ("left", "right"))
             print(f"wrote {args.output}: {res.y.size} shifts, {flagged} primary contact point(s) outside Hertz's "
                   "validity (see the flag_*/reason_* columns)")
+            print(f"method: {summary['method_description']}")
         return 0
     if args.json:
         print(json.dumps(summary, indent=2, allow_nan=False))
