@@ -89,3 +89,20 @@ def test_manchester_pair_flange_flank_between_6_and_6p5(manchester):
     assert over.size and 6.0 <= over.min() <= 6.5
     under = t.y[t.contact_angle_left > 1.0]
     assert under.size and -6.5 <= under.max() <= -6.0
+
+
+@pytest.mark.parametrize("name, y0", [("avg_wheel.whl", -9.0), ("Car7216_0001r.whl", -5.2),
+                                      ("left-wheel-v1-pre-dry.whl", 2.5)])
+def test_measured_wheels_result_does_not_depend_on_the_shift_grid(shared_data, name, y0):
+    """Worn flanks steeper than 72° give several roll equilibria; the lowest wheelset is taken
+    whatever the grid (a review found avg_wheel at y = -9: Δr -22.77 on the 0.1 mm grid but
+    -8.11 alone)."""
+    from wrprofile.standards import standard_profile
+
+    setup = Setup.from_profiles(read_profile(shared_data / "contact" / name), standard_profile("60E1"))
+    single = contact_table(setup, [y0], refine_jumps=False)
+    y = np.round(np.arange(-100, 101) * 0.1, 10)
+    grid = contact_table(setup, y, refine_jumps=False)
+    i = int(np.argmin(np.abs(y - y0)))
+    assert grid.delta_r[i] == pytest.approx(single.delta_r[0], abs=1e-6)
+    assert grid.z_ws[i] == pytest.approx(single.z_ws[0], abs=1e-6)

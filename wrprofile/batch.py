@@ -32,7 +32,7 @@ COLUMNS = (
     "flange_height_mm", "flange_thickness_mm", "qr_mm", "max_flange_angle_deg",
     "rail", "inclination", "roll", "tg_minus_sr_mm", "reference_amplitude_mm", "tan_gamma_e_reference",
     "nonlinearity_two_point_per_mm", "nonlinearity_regression_per_mm", "n_jumps", "jump_y_mm",
-    "flange_contact_y_mm", "max_contact_angle_deg", "delta_r_at_3mm_mm", "smoothing",
+    "flange_contact_y_mm", "max_contact_angle_deg", "delta_r_at_3mm_mm", "smoothing", "notes",
 )
 
 
@@ -86,16 +86,29 @@ def analyse_wheel(path, options: FleetOptions = FleetOptions()) -> dict:
     measures (:func:`wrprofile.measures.wheel_measures`), the contact jumps and the start
     of flange contact (:func:`wrprofile.contact.contact_table`) and the equivalent conicity
     at the EN 14363 reference amplitude from ``TG − SR``
-    (:func:`wrprofile.conicity.conicity_function`, reference method).
+    (:func:`wrprofile.conicity.conicity_function`, reference method).  Warnings (e.g.
+    amplitudes the Δr range does not support) go to the ``notes`` column.
     """
+    import warnings
+
+    row: dict = {k: None for k in COLUMNS}
+    row["file"] = str(path)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        _analyse_into(row, path, options)
+    notes = list(dict.fromkeys(" ".join(str(w.message).split()) for w in caught))
+    row["notes"] = "; ".join(notes) if notes else None
+    return row
+
+
+def _analyse_into(row: dict, path, options: FleetOptions) -> None:
+    """Fill ``row`` for the wheel in ``path``; errors become the row's status."""
     from wrprofile.assembly import Setup, lateral_play
     from wrprofile.conicity import conicity_function
     from wrprofile.contact import contact_table
     from wrprofile.io import load_profile
     from wrprofile.measures import wheel_measures
 
-    row: dict = {k: None for k in COLUMNS}
-    row["file"] = str(path)
     try:
         wheel = load_profile(str(path), kind="wheel")
         row["wheel"], row["side"] = wheel.name, wheel.side
@@ -129,7 +142,6 @@ def analyse_wheel(path, options: FleetOptions = FleetOptions()) -> dict:
     except Exception as exc:  # noqa: BLE001 - a bug must not cost the rest of the fleet
         row.update(status="error", error_type=f"internal {type(exc).__name__}",
                    error=_one_line(exc) + " (an internal error of wrprofile: please report it with this file)")
-    return row
 
 
 def _one_line(exc: BaseException) -> str:
