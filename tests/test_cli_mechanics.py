@@ -232,6 +232,28 @@ def test_cli_derailment_table(capsys):
     assert "Weinstock" in capsys.readouterr().out
 
 
+def test_cli_derailment_negative_limits_are_remarked(capsys):
+    # --flange-angle 10 used to give -0.16 with no remark; the table showed negative limits unmarked
+    d = run_json(capsys, ["derailment", "--flange-angle", "10", "--friction", "0.35", "--json"])
+    assert d["nadal_limit"] == pytest.approx(-0.1636, abs=5e-5)
+    assert d["note"].startswith("β ≤ atan μ: the flange cannot hold any lateral force")
+    assert "note" not in run_json(capsys, ["derailment", "--flange-angle", "70", "--friction", "0.35", "--json"])
+    d = run_json(capsys, ["derailment", "--table", "--json"])
+    neg = [r for r in d["rows"] if r["nadal_limit"] <= 0]
+    assert len(neg) == 4 and all(r["holds_no_lateral_force"] for r in neg)
+    assert sum(r["holds_no_lateral_force"] for r in d["rows"]) == 4 and "β ≤ atan μ" in d["note"]
+    assert main(["derailment", "--table"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    row20 = next(ln for ln in lines if ln.startswith(" 20.0"))
+    assert row20.split()[-3:] == ["-0.031*", "-0.074*", "-0.115*"]
+    assert lines[-1] == "* β ≤ atan μ: the flange cannot hold any lateral force (Nadal limit ≤ 0)"
+
+
+def test_cli_derailment_friction_outside_0_1_exit_2(capsys):
+    assert "between 0 and 1" in run_error(capsys, ["derailment", "--flange-angle", "70", "--friction", "3"])
+    assert "between 0 and 1" in run_error(capsys, ["derailment", "--flange-angle", "70", "--friction", "-0.1"])
+
+
 def test_cli_derailment_bad_input(capsys):
     assert "positive" in run_error(capsys, ["derailment", "--flange-angle", "70", "--friction", "0.35",
                                             "--y-flanging", "1", "--q-flanging", "-5"])

@@ -11,6 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wrprofile.derailment import (
+    MAX_FRICTION,
+    holds_no_lateral_force,
     check_axle,
     flange_angle_from_table,
     length_above,
@@ -98,10 +100,33 @@ def test_flange_angle_from_s1002_profile_is_70_deg():
 
 
 @pytest.mark.parametrize("beta, mu, match", [(0.0, 0.3, "flange angle"), (math.pi / 2, 0.3, "flange angle"),
-                                             (BETA70, -0.1, "friction")])
+                                             (BETA70, -0.1, "friction"), (BETA70, 3.0, "between 0 and 1"),
+                                             (BETA70, 1.0001, "between 0 and 1")])
 def test_bad_angle_or_friction(beta, mu, match):
     with pytest.raises(SetupError, match=match):
         nadal_limit(beta, mu)
+
+
+def test_friction_limits_of_the_accepted_range():
+    assert float(nadal_limit(BETA70, 0.0)) == pytest.approx(math.tan(BETA70))
+    assert float(nadal_limit(BETA70, MAX_FRICTION)) == pytest.approx(math.tan(BETA70 - math.pi / 4))
+    with pytest.raises(SetupError, match="friction"):
+        check_axle(70e3, 75e3, flange_angle=BETA70, friction=3.0)
+
+
+def test_nadal_nonpositive_exactly_where_beta_below_friction_angle():
+    """(Y/Q)_lim = tan(β − atan μ) <= 0 iff β <= atan μ (methods.md 6): the flange holds no lateral force."""
+    beta = np.radians([10.0, 19.0, 20.0, 25.0, 70.0])
+    mu = 0.35  # atan μ = 19.29°
+    np.testing.assert_array_equal(holds_no_lateral_force(beta, mu), [True, True, False, False, False])
+    assert np.all(nadal_limit(beta[:2], mu) < 0) and np.all(nadal_limit(beta[2:], mu) > 0)
+    assert float(nadal_limit(math.radians(10), 0.35)) == pytest.approx(-0.1636, abs=5e-5)
+    t = limit_table()
+    np.testing.assert_array_equal(t.holds_no_lateral_force, t.nadal <= 0)
+    deg = np.degrees(t.flange_angle)
+    marked = {(round(float(deg[i])), round(float(t.friction[j]), 2)) for i, j in zip(*np.nonzero(t.holds_no_lateral_force))}
+    assert marked == {(20, 0.4), (20, 0.45), (20, 0.5), (25, 0.5)}
+    assert t.to_dataframe()["holds_no_lateral_force"].sum() == 4
 
 
 def test_bad_axle_forces():

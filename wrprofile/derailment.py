@@ -11,6 +11,10 @@
   flank angle of ``wrprofile.measures``) or from a contact table (:func:`flange_angle_from_table`,
   the largest contact angle reached).
 * The β × μ table of both limits (:func:`limit_table`).
+* Where ``β ≤ atan μ`` the Nadal limit is ≤ 0 (``tan(β − atan μ)``): the friction angle
+  exceeds the flange angle and the flange cannot hold any lateral force
+  (:func:`holds_no_lateral_force`, :data:`NO_LATERAL_HOLD_NOTE`).  The friction
+  coefficient must lie in ``0 … 1`` (:data:`MAX_FRICTION`).
 * **EN 14363 / UIC 518 screening** of a measured Y/Q signal (:func:`screen_yq`):
   ``D = max`` over the test zone of the 2 m moving mean of ``Y/Q`` over distance (with the
   speed for a time series: ``s = ∫ v dt``), compared with 0.8 (curves ``R ≥ 300 m``).  The
@@ -43,8 +47,11 @@ from wrprofile.errors import SetupError, SignalError
 __all__ = [
     "DEFAULT_WINDOW",
     "DEFAULT_YQ_LIMIT",
+    "MAX_FRICTION",
+    "NO_LATERAL_HOLD_NOTE",
     "nadal_limit",
     "weinstock_limit",
+    "holds_no_lateral_force",
     "flange_angle_from_profile",
     "flange_angle_from_table",
     "AxleCheck",
@@ -61,6 +68,11 @@ __all__ = [
 DEFAULT_WINDOW = 2000.0
 #: Limit of the 2 m moving mean of Y/Q for curves with R ≥ 300 m (methods.md §6) [-].
 DEFAULT_YQ_LIMIT = 0.8
+#: Largest accepted friction coefficient at the flange [-] (wheel/rail steel: 0.1-0.5; a value
+#: above 1 is almost surely a typing error, e.g. a percentage).
+MAX_FRICTION = 1.0
+#: The remark attached to a Nadal limit ≤ 0 (``β ≤ atan μ``).
+NO_LATERAL_HOLD_NOTE = "β ≤ atan μ: the flange cannot hold any lateral force (Nadal limit ≤ 0)"
 
 
 def _check_angle_friction(flange_angle, friction) -> tuple[np.ndarray, np.ndarray]:
@@ -72,9 +84,11 @@ def _check_angle_friction(flange_angle, friction) -> tuple[np.ndarray, np.ndarra
             f"flange angle {bad} rad ({math.degrees(bad):.3g}°): it must lie strictly between 0 and 90° "
             "(the angle of the flange contact tangent to the horizontal, S1002: 70°)"
         )
-    if not np.all(np.isfinite(mu) & (mu >= 0)):
-        bad = mu[~(np.isfinite(mu) & (mu >= 0))].ravel()[0] if mu.ndim else float(mu)
-        raise SetupError(f"friction coefficient {bad}: it must be a finite number ≥ 0 (dry steel: 0.3-0.5)")
+    ok = np.isfinite(mu) & (mu >= 0) & (mu <= MAX_FRICTION)
+    if not np.all(ok):
+        bad = mu[~ok].ravel()[0] if mu.ndim else float(mu)
+        raise SetupError(f"friction coefficient {bad}: it must lie between 0 and {MAX_FRICTION:g} "
+                         "(wheel/rail flange: about 0.1-0.5, dry steel 0.3-0.5)")
     return beta, mu
 
 
@@ -86,18 +100,18 @@ def nadal_limit(flange_angle, friction) -> np.ndarray:
     flange_angle : array_like
         ``β``, flange contact angle to the horizontal [rad]; ``0 < β < π/2``.
     friction : array_like
-        ``μ`` at the flange [-]; ``≥ 0``.
+        ``μ`` at the flange [-]; ``0 ≤ μ ≤ 1`` (:data:`MAX_FRICTION`).
 
     Returns
     -------
     ndarray
-        Limit of ``Y/Q`` of the flanging wheel (negative when ``tan β < μ``: then the flange
-        slides up under its own load).
+        Limit of ``Y/Q`` of the flanging wheel; ``≤ 0`` where ``β ≤ atan μ``: the flange
+        cannot hold any lateral force (:func:`holds_no_lateral_force`).
 
     Raises
     ------
     SetupError
-        ``β`` outside ``(0, π/2)`` or a negative friction coefficient.
+        ``β`` outside ``(0, π/2)`` or a friction coefficient outside ``0 … 1``.
 
     Examples
     --------
@@ -126,6 +140,28 @@ def weinstock_limit(flange_angle, friction) -> np.ndarray:
     """
     _, mu = _check_angle_friction(flange_angle, friction)
     return nadal_limit(flange_angle, friction) + mu
+
+
+def holds_no_lateral_force(flange_angle, friction) -> np.ndarray:
+    """Where the Nadal limit is ≤ 0, i.e. ``β ≤ atan μ`` (:data:`NO_LATERAL_HOLD_NOTE`).
+
+    ``(Y/Q)_lim = tan(β − atan μ)`` (``methods.md`` §6) is ≤ 0 exactly when the friction
+    angle ``atan μ`` is at least the flange angle: then no positive lateral force can be
+    held by the flange.
+
+    Parameters
+    ----------
+    flange_angle : array_like
+        ``β`` [rad].
+    friction : array_like
+        ``μ`` [-].
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    beta, mu = _check_angle_friction(flange_angle, friction)
+    return np.tan(beta) <= mu
 
 
 def flange_angle_from_profile(profile) -> float:
@@ -314,14 +350,22 @@ class LimitTable:
         for name in ("flange_angle", "friction", "nadal", "weinstock"):
             object.__setattr__(self, name, _ro(getattr(self, name)))
 
+    @property
+    def holds_no_lateral_force(self) -> np.ndarray:
+        """``β ≤ atan μ`` per entry (Nadal limit ≤ 0, :data:`NO_LATERAL_HOLD_NOTE`), shape (n, k)."""
+        B, M = np.meshgrid(self.flange_angle, self.friction, indexing="ij")
+        return holds_no_lateral_force(B, M)
+
     def to_dataframe(self):
-        """Long format: one row per (β, μ) with ``flange_angle_deg``, ``friction``, ``nadal_limit``, ``weinstock_limit``."""
+        """Long format: one row per (β, μ) with ``flange_angle_deg``, ``friction``, ``nadal_limit``,
+        ``weinstock_limit`` and ``holds_no_lateral_force`` (``β ≤ atan μ``)."""
         import pandas as pd
 
         B, M = np.meshgrid(self.flange_angle, self.friction, indexing="ij")
         return pd.DataFrame({
             "flange_angle_deg": np.degrees(B).ravel(), "friction": M.ravel(),
             "nadal_limit": self.nadal.ravel(), "weinstock_limit": self.weinstock.ravel(),
+            "holds_no_lateral_force": self.holds_no_lateral_force.ravel(),
         })
 
 

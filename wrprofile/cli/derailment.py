@@ -26,7 +26,7 @@ def register(sub) -> None:
                    help="flange angle β, the flange contact tangent to the horizontal [deg] (S1002: 70)")
     p.add_argument("--flange-angle-from", metavar="W",
                    help="take β as the maximum flank angle of this wheel profile (file or standard name)")
-    p.add_argument("--friction", type=float, metavar="MU", help="friction coefficient at the flange μ [-]")
+    p.add_argument("--friction", type=float, metavar="MU", help="friction coefficient at the flange μ [-], 0 to 1")
     p.add_argument("--y-flanging", type=float, metavar="N", help="lateral force of the flanging wheel [N]")
     p.add_argument("--q-flanging", type=float, metavar="N", help="vertical force of the flanging wheel [N]")
     p.add_argument("--y-other", type=float, metavar="N", help="lateral force of the other wheel [N]")
@@ -53,25 +53,40 @@ def _flange_angle(args) -> tuple[float, str]:
 
 
 def _table(args) -> int:
-    from wrprofile.derailment import limit_table
+    from wrprofile.derailment import NO_LATERAL_HOLD_NOTE, limit_table
 
     t = limit_table()
+    marked = t.holds_no_lateral_force
     if args.json:
         rows = t.to_dataframe().to_dict(orient="records")
-        print(json.dumps({"rows": rows}, indent=2, allow_nan=False))
+        for r in rows:
+            r["holds_no_lateral_force"] = bool(r["holds_no_lateral_force"])
+        out = {"rows": rows}
+        if marked.any():
+            out["note"] = f"rows with holds_no_lateral_force: {NO_LATERAL_HOLD_NOTE}"
+        print(json.dumps(out, indent=2, allow_nan=False))
         return 0
     mus = list(t.friction)
     for name, values in (("Nadal limit (Y/Q)", t.nadal), ("Weinstock limit (axle sum)", t.weinstock)):
         print(f"{name}; rows β [deg], columns μ")
-        print("β\\μ   " + " ".join(f"{m:7.2f}" for m in mus))
+        print("β\\μ   " + " ".join(f"{m:8.2f}" for m in mus))
         for i, b in enumerate(t.flange_angle):
-            print(f"{math.degrees(b):5.1f} " + " ".join(f"{v:7.3f}" for v in values[i]))
+            cells = (f"{v:7.3f}" + ("*" if marked[i, j] else " ") for j, v in enumerate(values[i]))
+            print(f"{math.degrees(b):5.1f} " + " ".join(cells))
         print()
+    if marked.any():
+        print(f"* {NO_LATERAL_HOLD_NOTE}")
     return 0
 
 
 def run(args) -> int:
-    from wrprofile.derailment import check_axle, nadal_limit, weinstock_limit
+    from wrprofile.derailment import (
+        NO_LATERAL_HOLD_NOTE,
+        check_axle,
+        holds_no_lateral_force,
+        nadal_limit,
+        weinstock_limit,
+    )
 
     if args.table:
         return _table(args)
@@ -83,6 +98,8 @@ def run(args) -> int:
         "flange_angle_deg": math.degrees(beta), "flange_angle_source": beta_source, "friction": mu,
         "nadal_limit": float(nadal_limit(beta, mu)), "weinstock_limit": float(weinstock_limit(beta, mu)),
     }
+    if bool(holds_no_lateral_force(beta, mu)):
+        data["note"] = f"{NO_LATERAL_HOLD_NOTE}: atan μ = {math.degrees(math.atan(mu)):.1f}° ≥ β"
     exceeded = False
     forces = (args.y_flanging, args.q_flanging)
     other = (args.y_other, args.q_other)
