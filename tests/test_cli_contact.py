@@ -49,10 +49,17 @@ def test_contact_no_roll_and_inclination(capsys):
         (["--y=1:2"], "START:STOP:STEP"),
         (["--wheel", "60E1"], "rail given where a wheel is expected"),
         (["--rail-origin-offset", "1000", "--y=0:0:1"], "never touch"),
+        (["--gauge", "1300", "--y=0:1:1"], "does not fit the track"),
+        (["--plot", "x.xyz", "--y=-1:1:0.5"], "unknown figure format"),
+        (["--plot", "x.png", "--y=0:0:1"], "at least 3 lateral shifts"),
+        (["--rail-inclined", "--inclination", "1:20", "--y=0:1:1"], "contradicts --inclination"),
+        (["-o", "/nonexistent-dir/x.csv", "--y=0:1:1"], "/nonexistent-dir/x.csv"),
     ],
 )
-def test_contact_bad_input_exits_2(args, message, capsys):
+def test_contact_bad_input_exits_2(args, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     assert main(["contact", *args]) == 2
+    assert not list(tmp_path.iterdir())  # nothing written
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1

@@ -210,3 +210,17 @@ def test_shift_range_beyond_the_profile_data(far):
 def test_bad_shifts(bad):
     with pytest.raises(ContactError):
         contact_table(Setup.default(), bad)
+
+
+def test_effective_gauge_reported_for_origin_placement():
+    # EN 15302 style placement: the gauge follows from the profile origins, not from --gauge
+    s = Setup.default(rail_origin_offset=753.5347225)
+    d = s.describe()
+    assert d["gauge_mm"] is None
+    assert d["effective_gauge_mm"] == pytest.approx(1435.0, abs=1e-3)
+    assert Setup.default().describe()["effective_gauge_mm"] == 1435.0
+
+
+def test_flange_contact_scanned_outwards_from_the_centre(default_table):
+    t = default_table
+    assert t.flange_contact_y("right") > 0 > t.flange_contact_y("left")

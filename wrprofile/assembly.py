@@ -95,8 +95,10 @@ _ANGLE = re.compile(r"^\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?\d+)?)\s*(deg|rad|°)
 def parse_inclination(text: "str | float | Inclination") -> Inclination:
     """Parse a rail inclination: ``"1:40"``, ``"1:20"``, ``"none"``, ``"1.432deg"``, ``"0.025rad"``, ``"inclined"``.
 
-    A bare number is an angle in radians.  ``"none"``/``"vertical"``/``"0"`` mean an
-    upright rail; ``"inclined"`` means the rail data is already in the inclined position.
+    A Python number is an angle in radians; a string needs its unit (``deg``/``rad``) or
+    the ``1:n`` form.  ``"none"``/``"vertical"``/``"0"`` mean an upright rail;
+    ``"inclined"`` means the rail data is already in the inclined position.  A negative
+    angle leans the head away from the track centre (allowed, unusual).
 
     Raises
     ------
@@ -195,6 +197,26 @@ class Setup:
                 raise SetupError(f"{name} = {v!r} mm is outside the plausible range ({lo:g}, {hi:g}) mm")
         if self.rail_origin_offset is not None and not (100.0 < self.rail_origin_offset < 1250.0):
             raise SetupError(f"rail_origin_offset = {self.rail_origin_offset!r} mm is outside (100, 1250) mm")
+        if self.rail_origin_offset is None:
+            self._check_fit()
+
+    def _check_fit(self) -> None:
+        """The wheelset must fit between the rails: ``SR = B + Sd_L + Sd_R < G`` (``methods.md`` §1.4).
+
+        Skipped where a flange thickness cannot be measured (flangeless test wheels).
+        """
+        from wrprofile.errors import WrProfileError
+        from wrprofile.measures import flange_thickness
+
+        try:
+            sr = self.flange_back + flange_thickness(self.wheel_left) + flange_thickness(self.wheel_right)
+        except WrProfileError:
+            return
+        if sr >= self.gauge:
+            raise SetupError(
+                f"the wheelset does not fit the track: SR = B + Sd_left + Sd_right = {sr:.2f} mm is not less than the "
+                f"gauge {self.gauge:g} mm (flange-back spacing {self.flange_back:g} mm); check --gauge and --flange-back"
+            )
 
     @classmethod
     def from_profiles(cls, wheel: Profile, rail: Profile, *, wheel_right: Profile | None = None,
@@ -246,7 +268,7 @@ class Setup:
             "wheel_right": self.wheel_right.name,
             "rail_left": self.rail_left.name,
             "rail_right": self.rail_right.name,
-            "gauge_mm": self.gauge,
+            "gauge_mm": self.gauge if self.rail_origin_offset is None else None,
             "gauge_depth_mm": self.gauge_depth,
             "inclination": str(self.inclination),
             "inclination_rad": self.inclination.applied_angle,
@@ -256,7 +278,20 @@ class Setup:
             "r0_right_mm": self.r0_right,
             "rail_origin_offset_mm": self.rail_origin_offset,
             "rail_placement": "by profile origin" if self.rail_origin_offset is not None else "by gauge",
+            "effective_gauge_mm": self.effective_gauge(),
         }
+
+    def effective_gauge(self) -> float:
+        """Distance between the gauge points of the placed rails [mm].
+
+        The nominal ``gauge`` when the rails are placed by gauge; with
+        ``rail_origin_offset`` whatever the profiles' origins give (EN 15302 benchmark:
+        about 1435.2 mm), NaN where a rail has no gauge point.
+        """
+        if self.rail_origin_offset is None:
+            return float(self.gauge)
+        left, right = rail_placement(self, "left"), rail_placement(self, "right")
+        return float(left.offset + left.gauge_point_y + right.offset + right.gauge_point_y)
 
 
 # ---------------------------------------------------------------------- rail placement
@@ -316,23 +351,13 @@ def incline(rail: Profile, inclination: Inclination) -> Profile:
 def level(rail: Profile) -> tuple[Profile, float]:
     """Step 2: shift so that the highest point (smallest ``z``) is at ``z = 0``.
 
-    Returns the levelled profile and the shift ``dz`` [mm] applied.
+    The highest point is :func:`wrprofile.measures.highest_point`.  Returns the levelled
+    profile and the shift ``dz`` [mm] applied.
     """
-    s = np.linspace(0.0, rail.arc_length[-1], max(4 * rail.n_points, int(rail.arc_length[-1] / 0.01)))
-    _, z = rail.curve(s)
-    k = int(np.argmin(z))
-    # refine the minimum of z(s) with a parabola through the neighbours
-    if 0 < k < s.size - 1:
-        z0, z1, z2 = z[k - 1], z[k], z[k + 1]
-        den = z0 - 2 * z1 + z2
-        t = 0.5 * (z0 - z2) / den if den > 0 else 0.0
-        sk = s[k] + t * (s[1] - s[0])
-        _, zk = rail.curve(np.array([sk]))
-        ztop = float(zk[0])
-    else:
-        ztop = float(z[k])
-    dz = -ztop
-    return rail.translated(dz=dz) if dz != 0.0 else rail, dz
+    from wrprofile.measures import highest_point
+
+    dz = -float(highest_point(rail)[1])
+    return (rail.translated(dz=dz) if dz != 0.0 else rail), dz
 
 
 def gauge_point_of(rail: Profile, depth: float) -> float:
@@ -345,12 +370,6 @@ def gauge_point_of(rail: Profile, depth: float) -> float:
     from wrprofile.measures import gauge_point
 
     return float(gauge_point(rail, depth=depth)[0])
-
-
-def _top_y(rail: Profile) -> float:
-    s = np.linspace(0.0, rail.arc_length[-1], max(4 * rail.n_points, int(rail.arc_length[-1] / 0.01)))
-    y, z = rail.curve(s)
-    return float(y[int(np.argmin(z))])
 
 
 def rail_placement(setup: Setup, side: str) -> RailPlacement:
@@ -374,7 +393,9 @@ def rail_placement(setup: Setup, side: str) -> RailPlacement:
                 f"{side} rail: cannot place it by gauge: {exc}; give --rail-origin-offset instead"
             ) from None
         offset = 0.5 * setup.gauge - gp
-    return RailPlacement(setup.inclination.applied_angle, dz, offset, gp, _top_y(levelled))
+    from wrprofile.measures import highest_point
+
+    return RailPlacement(setup.inclination.applied_angle, dz, offset, gp, float(highest_point(levelled)[0]))
 
 
 def lateral_play(setup: Setup) -> float:

@@ -656,17 +656,20 @@ class ContactTable:
     def flange_contact_y(self, side: str = "right", threshold: float = FLANGE_ANGLE_THRESHOLD) -> float:
         """First shift at which ``side``'s contact angle exceeds ``threshold`` [mm] (NaN if never).
 
-        For the right wheel the shifts are scanned upwards from the centre, for the left
-        wheel downwards (the flanging direction of each wheel).
+        The shifts are scanned outwards from the centred position in the flanging
+        direction of the wheel: upwards from ``y = 0`` for the right wheel, downwards for
+        the left one (shifts of the other sign only when the table has none of this one).
         """
         a = self.side("contact_angle", side)
         hit = a > threshold
         if not hit.any():
             return float("nan")
         if side == "right":
-            cand = np.flatnonzero(hit & (self.y >= self.y.min()))
+            own = hit & (self.y >= 0.0)
+            cand = np.flatnonzero(own if own.any() else hit)
             return float(self.y[cand[0]])
-        cand = np.flatnonzero(hit)
+        own = hit & (self.y <= 0.0)
+        cand = np.flatnonzero(own if own.any() else hit)
         return float(self.y[cand[-1]])
 
     def to_dataframe(self):

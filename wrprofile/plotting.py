@@ -138,7 +138,7 @@ def contact_summary_figure(table, *, title: str | None = None):
         ax.grid(True, lw=0.3, alpha=0.5)
     if title is None and table.setup is not None:
         d = table.setup.describe()
-        title = (f"{d['wheel_right']} on {d['rail_right']}, inclination {d['inclination']}, gauge {d['gauge_mm']:g} mm, "
+        title = (f"{d['wheel_right']} on {d['rail_right']}, inclination {d['inclination']}, gauge {d['effective_gauge_mm']:.6g} mm, "
                  f"flange-back {d['flange_back_mm']:g} mm")
     if title:
         fig.suptitle(title)

@@ -94,6 +94,9 @@ def setup_from_args(args) -> Setup:
     rr = args.rail_right or args.rail or "60E1"
     inclination = parse_inclination(args.inclination)
     if args.rail_inclined:
+        if args.inclination not in ("1:40", "inclined"):
+            raise SetupError(f"--rail-inclined (rail data already inclined, no rotation) contradicts --inclination "
+                             f"{args.inclination}: give one of them")
         inclination = Inclination(0.0, already_inclined=True, label="inclined")
     r0 = args.r0 if args.r0 is not None else DEFAULTS["r0"]
     return Setup(

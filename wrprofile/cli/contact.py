@@ -49,9 +49,27 @@ def _nan_none(v: float):
     return None if not math.isfinite(v) else v
 
 
+def _check_plot_target(path, n_shifts: int) -> None:
+    """Refuse a ``--plot`` target matplotlib cannot write, before any computation."""
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    from wrprofile.errors import SetupError
+
+    fmt = Path(path).suffix.lstrip(".").lower()
+    formats = Figure().canvas.get_supported_filetypes()
+    if fmt not in formats:
+        raise SetupError(f"--plot {path}: unknown figure format {fmt!r}; use one of {', '.join(sorted(formats))}")
+    if n_shifts < 3:
+        raise SetupError(f"--plot needs at least 3 lateral shifts, got {n_shifts} (widen --y)")
+
+
 def run(args) -> int:
     setup = setup_from_args(args)
     y = shifts_from_args(args)
+    if args.plot:
+        _check_plot_target(args.plot, y.size)
     from wrprofile.contact import contact_table
 
     table = contact_table(setup, y, roll=not args.no_roll, tolerance=args.tolerance)
@@ -68,7 +86,7 @@ def run(args) -> int:
         return 0
     d = s["setup"]
     print(f"wheels {d['wheel_left']} / {d['wheel_right']} on rails {d['rail_left']} / {d['rail_right']}, "
-          f"inclination {d['inclination']}, rails placed {d['rail_placement']}, gauge {d['gauge_mm']:g} mm, "
+          f"inclination {d['inclination']}, rails placed {d['rail_placement']}, gauge {d['effective_gauge_mm']:.6g} mm, "
           f"flange-back {d['flange_back_mm']:g} mm, r0 {d['r0_left_mm']:g}/{d['r0_right_mm']:g} mm, roll {s['roll']}")
     print(f"{s['n_shifts']} shifts from {y[0]:g} to {y[-1]:g} mm")
     print(f"{'y [mm]':>8} {'Δr [mm]':>9} {'r_L [mm]':>9} {'r_R [mm]':>9} {'γ_L [rad]':>9} {'γ_R [rad]':>9} "
