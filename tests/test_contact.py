@@ -214,7 +214,9 @@ def test_bad_shifts(bad):
 
 def test_effective_gauge_reported_for_origin_placement():
     # EN 15302 style placement: the gauge follows from the profile origins, not from --gauge
-    s = Setup.default(rail_origin_offset=753.5347225)
+    from wrprofile.assembly import rail_placement
+
+    s = Setup.default(rail_origin_offset=rail_placement(Setup.default(), "right").offset)
     d = s.describe()
     assert d["gauge_mm"] is None
     assert d["effective_gauge_mm"] == pytest.approx(1435.0, abs=1e-3)
