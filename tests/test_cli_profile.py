@@ -161,3 +161,16 @@ def test_review_5_cli_warns_about_an_implausible_lateral_reference(capsys, tmp_p
                 assert cap.err.startswith("wrprofile: warning: the lateral reference is probably wrong: Sd = 42.2 mm")
             else:
                 assert cap.err == ""
+
+
+def test_review_8_cli_head_width_of_49e1_and_of_a_canted_rail(capsys, shared_data):
+    """49E1 gets its width with its own 1:17.2 flank (profiles.md §3.3: 66.99980); the canted
+    Manchester rail is measured levelled, and the output says so."""
+    d = _json(capsys, ["profile", "49E1", "--json"])
+    assert d["head_width_mm"] == pytest.approx(66.9998, abs=2e-4) and d["flank_inclination_1_to_n"] == 17.2
+    assert d["head_width_levelled_by_deg"] is None and d["measure_notes"] == []
+    for ext in (".ban", ".prr"):
+        d = _json(capsys, ["profile", str(shared_data / "contact" / f"MBench_UIC60_v3{ext}"), "--json"])
+        assert d["head_width_mm"] == pytest.approx(72.031, abs=2e-3), ext
+        assert d["head_width_levelled_by_deg"] == pytest.approx(-1.432, abs=1e-3)
+        assert any("levelling the rail by -1.432°" in n for n in d["measure_notes"])

@@ -183,9 +183,54 @@ def test_methods_1_3_60e1_inclined_1_20():
 
 def test_head_width_needs_an_upright_rail():
     q = st.standard_profile("60E1").rotated(math.atan(1 / 40))
-    with pytest.raises(ProfileError, match="never reaches the flank inclination 1:20"):
+    with pytest.raises(ProfileError, match=r"never reaches and holds the flank inclination 1:20 .*cant of "
+                                           r"\+1\.432° \(1:40\.0\).*level=True"):
         ms.head_width(q)
     assert ms.head_width(q.rotated(-math.atan(1 / 40))) == pytest.approx(72.0, abs=0.001)
+    # level=True stands it upright by its flank symmetry (methods.md §1.3: the cant is atan(1/40))
+    assert ms.rail_cant(q) == pytest.approx(math.atan(1 / 40), abs=1e-9)
+    assert ms.head_width(q, level=True) == pytest.approx(72.0, abs=0.001)
+    assert ms.rail_cant(st.standard_profile("60E1")) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_review_8_standard_rail_uses_its_own_flank_inclination():
+    """Review defect 8: 49E1 (flank 1:17.2, profiles.md §3.2) had no head width with the 1:20 default.
+
+    profiles.md §3.3: 49E1 head width at the tangency 66.99980 mm.  A measured rail keeps 1:20.
+    """
+    p = st.standard_profile("49E1")
+    assert ms.standard_flank_inclination(p) == 17.2
+    assert ms.head_width(p) == pytest.approx(66.99980, abs=2e-4)
+    assert ms.rail_measures(p).flank_inclination == 17.2
+    with pytest.raises(ProfileError, match="1:20"):
+        ms.head_width(p, flank_inclination=20.0)
+    measured = Profile("49E1", p.y, p.z, kind="rail")  # a measured rail of that name: not the standard
+    assert ms.standard_flank_inclination(measured) is None
+    assert ms.standard_flank_inclination(st.standard_profile("60E1")) == 20.0
+
+
+def test_review_8_head_width_of_the_manchester_rail_ban_and_prr_agree(shared_data):
+    """Review defect 8: MBench_UIC60_v3 gave null as .ban and 73.7 as .prr (the same data, profiles.md §3.6).
+
+    The rail is UIC60 canted 1:40: its field flank is at 85.71°, flatter than 1:20 (87.14°).
+    The .prr's 73.7 came from a steep spot in its last 0.05 mm of data, which does not hold
+    the flank (FLANK_HOLD_LENGTH); both files now say why, and level=True measures both
+    upright: 72.031 (the 21/52 UIC60 variant has 72.020 at its tangency).
+    """
+    from wrprofile.io import read_profile
+
+    c = shared_data / "contact"
+    profiles = [read_profile(c / "MBench_UIC60_v3.ban"), read_profile(c / "MBench_UIC60_v3.prr")]
+    widths = []
+    for p in profiles:
+        with pytest.raises(ProfileError, match=r"field side .* cant of \+1\.432° \(1:40\.0\)"):
+            ms.head_width(p)
+        assert ms.rail_cant(p) == pytest.approx(math.atan(1 / 40), abs=1e-6)
+        widths.append(ms.head_width(p, level=True))
+    assert widths[0] == pytest.approx(widths[1], abs=1e-4)
+    assert widths[0] == pytest.approx(72.031, abs=2e-3)
+    with pytest.raises(ProfileError, match="does not reach 24 mm below the top"):
+        ms.rail_cant(read_profile(c / "avg_HR.BAN"))  # only the gauge side is measured deep enough
 
 
 def test_rail_measures_bad_input():

@@ -31,8 +31,9 @@ an aligned profile (S1002, a converted MiniProf wheel) both references give
 Rails (``methods.md`` §1.3, ``profiles.md`` §3.3): the highest point (smallest ``z``),
 the gauge point (the gauge-face point nearest the track centre, i.e. smallest ``y``,
 between the top and ``depth`` below it), the head width where the side slopes reach
-the flank inclination 1:n (EN 13674-1 nominal head width, e.g. 72 mm for 60E1) and the
-width at a depth below the top.
+the flank inclination 1:n (EN 13674-1 nominal head width, e.g. 72 mm for 60E1; a standard
+rail's own 1:n, 1:20 for measured rails; optionally levelled by the flank symmetry,
+:func:`rail_cant`) and the width at a depth below the top.
 
 Any two profiles: normal distances from the points of one to the smooth curve of the
 other and the area between the curves (wear area) over their common lateral range.
@@ -61,6 +62,11 @@ __all__ = [
     "FLANK_INCLINATION",
     "FLANGE_BACK_FACE_MAX_TILT",
     "FLANK_ANGLE_TOLERANCE",
+    "FLANK_HOLD_LENGTH",
+    "FLANK_HOLD_TOLERANCE",
+    "FLANK_WINDOW",
+    "standard_flank_inclination",
+    "rail_cant",
     "WheelMeasures",
     "wheel_measures",
     "flange_height",
@@ -91,7 +97,8 @@ SD_HEIGHT = 10.0
 QR_TIP_DISTANCE = 2.0
 #: Gauge measuring depth below the top of rail [mm] (EN 13848-1; ``methods.md`` §1.3).
 GAUGE_DEPTH = 14.0
-#: Head flank inclination 1:n of the EN 13674-1 heads (49E1: 17.2) [-] (``profiles.md`` §3.2).
+#: Head flank inclination 1:n of the EN 13674-1 heads [-] (``profiles.md`` §3.2): the default
+#: for measured rails.  A standard rail uses its own (``wrprofile.standards.RAIL_HEADS``; 49E1: 17.2).
 FLANK_INCLINATION = 20.0
 #: Largest angle from vertical of the curve at the innermost point for it to count as
 #: the flange-back face [rad] (3°: the R20.5 rounding of S1002 is that steep only within
@@ -104,6 +111,18 @@ FLANGE_BACK_FACE_MAX_TILT = math.radians(3.0)
 #: ripple of the curve moves an exact crossing along the flank); on an EN 13674 head the
 #: tolerance places the points 0.0013 mm of arc, 7e-5 mm laterally, before the tangency.
 FLANK_ANGLE_TOLERANCE = 1e-4
+
+#: A side has reached the flank only where it then *holds* the flank inclination (angle at
+#: least ``atan(n) - angle_tolerance - FLANK_HOLD_TOLERANCE``) over ``FLANK_HOLD_LENGTH`` of
+#: arc, inside the data:
+#: a steep spot at the end of the data (``MBench_UIC60_v3.prr``: the last 0.05 mm of the
+#: field side at 87.7° on a flank of 85.7°) or a spike is not the flank [mm], [rad].
+FLANK_HOLD_LENGTH = 1.0
+FLANK_HOLD_TOLERANCE = math.radians(0.5)
+#: Depths below the top between which the flank angle of each side is taken for
+#: :func:`rail_cant` [mm]: below the last head arc of every EN 13674-1 head (tangency at
+#: 11.9-14.3 mm), above the head's lower corner (>= 33 mm).
+FLANK_WINDOW = (16.0, 24.0)
 
 #: Arc-length step of the dense scan of the curve before root refinement [mm].
 _SCAN_DS = 0.02
@@ -518,59 +537,183 @@ def head_width_at_depth(profile: Profile, depth: float = GAUGE_DEPTH) -> float:
     return sc.point(sf)[0] - sc.point(sg)[0]
 
 
+def standard_flank_inclination(profile: Profile) -> float | None:
+    """``n`` of the flank inclination 1:n of a standard rail profile, None for any other.
+
+    A profile counts as the standard rail of its name when it is analytic (sampled from
+    the definition, :func:`wrprofile.standards.standard_profile`, or its canonical CSV read
+    back) and its name is an EN 13674-1 head of :data:`wrprofile.standards.RAIL_HEADS`.
+    """
+    if profile.kind != "rail" or not profile.analytic:
+        return None
+    from wrprofile import standards
+
+    try:
+        name = standards.canonical_name(profile.name)
+    except ProfileError:
+        return None
+    head = standards.RAIL_HEADS.get(name)
+    return None if head is None else float(head.flank_inclination)
+
+
+def _flank_inclination(profile: Profile, flank_inclination: float | None) -> tuple[float, str]:
+    """The ``n`` to use and where it comes from."""
+    if flank_inclination is not None:
+        return _positive(flank_inclination, "flank_inclination", "n of 1:n"), "given"
+    n = standard_flank_inclination(profile)
+    if n is not None:
+        return n, f"the {profile.name} standard (EN 13674-1)"
+    return FLANK_INCLINATION, "the default for measured rails"
+
+
+def _side_angle(sc: _Scan) -> np.ndarray:
+    """Angle of the curve from the horizontal, ``atan2(|dz|, dy)`` [rad], at the dense samples."""
+    return np.arctan2(np.abs(sc.dz), sc.dy)
+
+
+def _flank_reached(sc: _Scan, steep: np.ndarray, f, i_top: int, *, outward: int) -> float | None:
+    """Arc length where a side, going outwards from the top, first reaches and holds the flank.
+
+    ``steep`` is the angle minus the target at the dense samples (>= 0: steep enough);
+    ``outward`` is -1 for the gauge side (decreasing ``s``) and +1 for the field side.
+    A candidate crossing is accepted when the side stays within ``FLANK_HOLD_TOLERANCE`` of
+    the target (``steep >= -FLANK_HOLD_TOLERANCE``) over the next ``FLANK_HOLD_LENGTH`` of
+    arc and the data go on that far.
+    """
+    idx = np.arange(i_top, -1, -1) if outward < 0 else np.arange(i_top, sc.s.size)
+    v = steep[idx]
+    for j in range(1, idx.size):
+        if not (v[j - 1] < 0 <= v[j]):
+            continue
+        a, b = sorted((int(idx[j - 1]), int(idx[j])))
+        s_c = float(brentq(f, sc.s[a], sc.s[b], xtol=_XTOL)) if steep[a] * steep[b] < 0 else float(sc.s[idx[j]])
+        s_end = s_c + outward * FLANK_HOLD_LENGTH
+        if not (0.0 <= s_end <= sc.length):
+            return None  # the data end before the flank is held: no later candidate can do better
+        lo, hi = sorted((s_c, s_end))
+        hold = (sc.s >= lo) & (sc.s <= hi)
+        if np.all(steep[hold] >= -FLANK_HOLD_TOLERANCE):
+            return s_c
+    return None
+
+
+def rail_cant(profile: Profile) -> float:
+    """Cant of a rail head from the asymmetry of its two flanks [rad].
+
+    Each side's flank angle from the horizontal is the median of the curve's angle
+    between :data:`FLANK_WINDOW` (16-24 mm) below the highest point.  An upright EN 13674
+    head has equal angles on both sides; a head leaning towards the track centre by ``a``
+    has its gauge flank steeper by ``a`` and its field flank flatter by ``a``, so
+    ``a = (angle_gauge - angle_field) / 2``, in the sign convention of
+    :meth:`Profile.rotated` (``profile.rotated(-rail_cant(profile))`` stands it upright).
+    ``MBench_UIC60_v3`` (UIC60 canted 1:40): 88.570° and 85.706°, a = 0.02499 rad =
+    atan(1/40.0).
+
+    Raises
+    ------
+    ProfileError
+        A side does not reach 24 mm below the top.
+    """
+    _need_kind(profile, "rail", "rail_cant")
+    sc = _Scan(profile)
+    s_top = _top(sc)
+    i_top = sc.index(s_top)
+    z_top = sc.point(s_top)[1]
+    depth = sc.z - z_top
+    ang = _side_angle(sc)
+    d0, d1 = FLANK_WINDOW
+    out = []
+    for side, part in (("gauge", slice(0, i_top + 1)), ("field", slice(i_top, sc.s.size))):
+        d = depth[part]
+        sel = (d >= d0) & (d <= d1)
+        if not sel.any() or d.max() < d1:
+            raise ProfileError(
+                f"{profile.label}: the {side} side of the head does not reach {d1:g} mm below the top; the flank "
+                f"angle between {d0:g} and {d1:g} mm, and so the cant, cannot be measured"
+            )
+        out.append(float(np.median(ang[part][sel])))
+    return 0.5 * (out[0] - out[1])
+
+
 def head_width(
-    profile: Profile, *, flank_inclination: float = FLANK_INCLINATION, angle_tolerance: float = FLANK_ANGLE_TOLERANCE
+    profile: Profile,
+    *,
+    flank_inclination: float | None = None,
+    angle_tolerance: float = FLANK_ANGLE_TOLERANCE,
+    level: bool = False,
 ) -> float:
     """Nominal head width of an upright rail [mm].
 
     The lateral distance between the two points, one on each side of the highest
     point, where the side of the head first becomes as steep as the head flank
     inclination 1:n (``|dz/dy| = n``, to within ``angle_tolerance``) going outwards
-    from the top.  On an EN 13674-1
-    head these are the tangency points of the last arc with the straight flank, so the
-    result is the nominal head width (60E1: 71.99962 for the nominal 72 mm; 54E1
-    70.00012, ``profiles.md`` §3.3).  On a measured rail it is the width where the
-    flank proper begins.  The slope is measured in the profile's own frame: rotate an
-    inclined rail upright first (``Profile.rotated(-a)``).
+    from the top, and then holds it: the side stays within ``FLANK_HOLD_TOLERANCE``
+    (0.5°) of it over the next ``FLANK_HOLD_LENGTH`` (1 mm) of arc inside the data, so
+    a steep spot at the end of the data or a spike is not taken for the flank.  On an
+    EN 13674-1 head these are the tangency points of the last arc with the straight
+    flank, so the result is the nominal head width (60E1: 71.99962 for the nominal
+    72 mm; 54E1 70.00012; 49E1 with its 1:17.2 flank 66.9998, ``profiles.md`` §3.3).
+    On a measured rail it is the width where the flank proper begins.
 
     Parameters
     ----------
     profile : Profile
-        Upright rail in the canonical frame.
-    flank_inclination : float
-        ``n`` of the flank inclination 1:n [-] (20 for 60E1, 54E1, 60E2, 56E1; 17.2 for
-        49E1).
+        Rail in the canonical frame.
+    flank_inclination : float or None
+        ``n`` of the flank inclination 1:n [-].  None: the standard's own for a standard
+        rail (:func:`standard_flank_inclination`: 20 for 60E1, 54E1, 60E2, 56E1; 17.2 for
+        49E1), else :data:`FLANK_INCLINATION` (1:20, the EN 13674-1 flank, for measured rails).
     angle_tolerance : float
         A side counts as having reached 1:n where its angle from the horizontal is at
         least ``atan(n) - angle_tolerance`` [rad] (:data:`FLANK_ANGLE_TOLERANCE`).
+    level : bool
+        False (default): the slope is measured in the profile's own frame, so an inclined
+        rail must be stood upright first (``Profile.rotated(-a)``).  True: the profile is
+        first rotated by ``-rail_cant(profile)`` (flank symmetry, :func:`rail_cant`), so an
+        inclined or canted rail gives its head width (``MBench_UIC60_v3``, UIC60 canted 1:40,
+        .ban and .prr: both 72.031; the 21/52 UIC60 variant it follows has 72.020 at its
+        tangency, ``profiles.md`` §3.6).
 
     Raises
     ------
     ProfileError
-        A side never becomes that steep (an inclined or worn rail, or data ending
-        above the flank).
+        A side never reaches and holds that steepness (an inclined or worn rail, data
+        ending above the flank, or a wrong ``flank_inclination``); the message gives both
+        flank angles and the cant they imply.
     """
     _need_kind(profile, "rail", "head_width")
-    n = _positive(flank_inclination, "flank_inclination", "n of 1:n")
+    n, _ = _flank_inclination(profile, flank_inclination)
+    if not (isinstance(angle_tolerance, (int, float)) and 0 <= angle_tolerance < 0.1):
+        raise ProfileError(f"angle_tolerance must be a number of radians in [0, 0.1), got {angle_tolerance!r}")
+    if level:
+        a = rail_cant(profile)
+        if abs(a) > 1e-9:
+            profile = profile.rotated(-a, step=f"levelled by {-a:+.6f} rad (flank symmetry, rail_cant)")
     sc = _Scan(profile)
     s_top = _top(sc)
     i_top = sc.index(s_top)
-    if not (isinstance(angle_tolerance, (int, float)) and 0 <= angle_tolerance < 0.1):
-        raise ProfileError(f"angle_tolerance must be a number of radians in [0, 0.1), got {angle_tolerance!r}")
     target = math.atan(n) - angle_tolerance
-    steep = np.arctan2(np.abs(sc.dz), sc.dy) - target
+    steep = _side_angle(sc) - target
 
     def f(t):
         dy, dz = sc.tangent(t)
         return math.atan2(abs(dz), dy) - target
 
-    sg = sc.crossing(f, steep, 0, i_top, last=True)
-    sf = sc.crossing(f, steep, i_top, sc.s.size - 1, last=False)
+    sg = _flank_reached(sc, steep, f, i_top, outward=-1)
+    sf = _flank_reached(sc, steep, f, i_top, outward=+1)
     if sg is None or sf is None:
         side = "gauge" if sg is None else "field"
+        try:
+            a = rail_cant(profile)
+        except ProfileError:
+            hint = "is the rail inclined (rotate it upright, or level=True), worn, or is flank_inclination wrong?"
+        else:
+            hint = (f"its flank angles imply a cant of {math.degrees(a):+.3f}° (1:{1 / math.tan(abs(a)):.1f}): "
+                    "stand it upright (Profile.rotated(-a)) or pass level=True"
+                    if abs(a) > math.radians(0.2) else "is the rail worn, or is flank_inclination wrong?")
         raise ProfileError(
-            f"{profile.label}: the {side} side of the head never reaches the flank inclination 1:{n:g}; "
-            "is the rail inclined (rotate it upright), worn, or is flank_inclination wrong?"
+            f"{profile.label}: the {side} side of the head never reaches and holds the flank inclination 1:{n:g} "
+            f"({math.degrees(math.atan(n)):.2f}°); {hint}"
         )
     return sc.point(sf)[0] - sc.point(sg)[0]
 
@@ -613,7 +756,7 @@ class RailMeasures:
 
 
 def rail_measures(
-    profile: Profile, *, depth: float = GAUGE_DEPTH, flank_inclination: float = FLANK_INCLINATION
+    profile: Profile, *, depth: float = GAUGE_DEPTH, flank_inclination: float | None = None, level: bool = False
 ) -> RailMeasures:
     """Head width, width 14 mm below the top, gauge point and highest point of a rail.
 
@@ -623,20 +766,24 @@ def rail_measures(
         Upright rail in the canonical frame.
     depth : float
         Gauge measuring depth [mm] (14 mm).
-    flank_inclination : float
-        ``n`` of the flank inclination 1:n for :func:`head_width` [-].
+    flank_inclination : float or None
+        ``n`` of the flank inclination 1:n for :func:`head_width` [-]; None: the
+        standard's own for a standard rail, else 1:20.
+    level : bool
+        Level the rail by its flank symmetry before the head width (:func:`head_width`).
     """
+    n, _ = _flank_inclination(profile, flank_inclination)
     yt, zt = highest_point(profile)
     yg, zg = gauge_point(profile, depth)
     return RailMeasures(
-        head_width=head_width(profile, flank_inclination=flank_inclination),
+        head_width=head_width(profile, flank_inclination=n, level=level),
         head_width_14mm=head_width_at_depth(profile, 14.0),
         gauge_point_y=yg,
         gauge_point_z=zg,
         top_y=yt,
         top_z=zt,
         depth=float(depth),
-        flank_inclination=float(flank_inclination),
+        flank_inclination=n,
     )
 
 

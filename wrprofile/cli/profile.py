@@ -134,8 +134,24 @@ def describe(profile) -> dict:
                 "flange_back_reference": m.flange_back_reference,
             })
     else:
+        n = measures.standard_flank_inclination(profile) or measures.FLANK_INCLINATION
+        out["flank_inclination_1_to_n"] = n
+        out["head_width_levelled_by_deg"] = None
+        try:
+            out["head_width_mm"] = _num(measures.head_width(profile, flank_inclination=n))
+        except WrProfileError as exc:
+            # an inclined (canted) rail: measure it stood upright by its flank symmetry, and say so
+            try:
+                out["head_width_mm"] = _num(measures.head_width(profile, flank_inclination=n, level=True))
+                cant = math.degrees(measures.rail_cant(profile))
+            except WrProfileError:
+                out["head_width_mm"] = None
+                notes.append(f"head width: {exc}")
+            else:
+                out["head_width_levelled_by_deg"] = -cant
+                notes.append(f"head width measured after levelling the rail by {-cant:+.3f}° (its flanks are "
+                             f"asymmetric: a cant of 1:{1 / math.tan(math.radians(abs(cant))):.1f})")
         for key, fn in (
-            ("head_width_mm", lambda: measures.head_width(profile)),
             ("head_width_14mm_mm", lambda: measures.head_width_at_depth(profile, 14.0)),
             ("gauge_point_y_mm", lambda: float(measures.gauge_point(profile))),
         ):
@@ -197,11 +213,12 @@ def run(args) -> int:
         if d.get("flange_back_reference"):
             print(f"  flange-back reference: {d['flange_back_reference']} (y = {d['flange_back_y_mm']:.3f} mm)")
     else:
-        rows = [("head width (1:20 flank)", "head_width_mm", "mm"), ("width 14 mm below top", "head_width_14mm_mm", "mm"),
+        rows = [(f"head width (1:{d['flank_inclination_1_to_n']:g} flank)", "head_width_mm", "mm"),
+                ("width 14 mm below top", "head_width_14mm_mm", "mm"),
                 ("gauge point y", "gauge_point_y_mm", "mm"), ("highest point y", "top_y_mm", "mm")]
     for label, key, unit in rows:
         v = d.get(key)
-        print(f"  {label:24s} {'n/a' if v is None else f'{v:.3f} {unit}'}")
+        print(f"  {label:26s} {'n/a' if v is None else f'{v:.3f} {unit}'}")
     for n in d["measure_notes"]:
         print(f"  note: {n}")
     if args.export:
