@@ -838,7 +838,7 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     return phi, sl, sr
 
 
-def _evaluate(sides, y, roll, tolerance, phi0=None):
+def _evaluate(sides, y, roll, tolerance, phi0=None, equilibria: bool = True):
     """Solve the contact at shifts ``y``; returns roll, both side states and both sides' quantities.
 
     For many shifts with roll, every ``_SEED_STRIDE``-th shift is solved first and its roll
@@ -850,7 +850,7 @@ def _evaluate(sides, y, roll, tolerance, phi0=None):
         phi_seed, _, _ = _solve(sides, y[seed], roll, tolerance)
         phi0 = np.interp(y, y[seed], phi_seed)
     phi, sl, sr = _solve(sides, y, roll, tolerance, phi0)
-    if roll and _may_have_several_equilibria(sides):
+    if roll and equilibria and _may_have_several_equilibria(sides):
         # several roots possible: also solve from the level wheelset and keep, per shift,
         # the genuine root with the lower wheelset; then scan for others
         if phi0 is not None:
@@ -893,7 +893,9 @@ def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
         while a.size and np.max(b - a) > JUMP_RESOLUTION:
             pts = a[:, None] + (b - a)[:, None] * frac  # (cells, S-1)
             guess = pha[:, None] + (phb - pha)[:, None] * frac
-            phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel())
+            # inside a cell the roll is started between its two (fully solved) ends; the
+            # search for other equilibria is left to the grid rows (it is costly)
+            phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel(), equilibria=False)
             phm = phm.reshape(pts.shape)
             um = (qlm if k == 0 else qrm)["wheel_contact_y"].reshape(pts.shape)
             dm = (qrm["r"] - qlm["r"]).reshape(pts.shape)
