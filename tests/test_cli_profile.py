@@ -114,7 +114,36 @@ def test_argparse_errors_exit_2(capsys):
 
 def test_standard_name_with_file_options_is_refused(capsys):
     assert main(["profile", "S1002", "--units", "m"]) == 2
-    assert "apply to files only" in capsys.readouterr().err
+    assert "reading options apply to files, not to the standard profile S1002: units='m'" in capsys.readouterr().err
+
+
+def test_review_10_reading_options_on_a_standard_profile_are_not_ignored(capsys):
+    """Review defect 10: ``profile S1002 --smoothing 5`` and ``profile 60E1 --no-align`` were silently ignored.
+
+    --smoothing on a standard is refused (exit 2, one line, naming the option); --no-align is
+    meaningful and recorded: the standard's own origin is the canonical one, so nothing moves.
+    """
+    from wrprofile.errors import ProfileError
+    from wrprofile.io import load_profile
+    from wrprofile.standards import standard_profile
+
+    assert main(["profile", "S1002", "--smoothing", "5"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "reading options apply to files, not to the standard profile S1002: smoothing=5.0 (CLI --smoothing)" in err
+    for name in ("60E1", "S1002"):
+        d = _json(capsys, ["profile", name, "--no-align", "--json"])
+        assert any(s.startswith("not aligned (align=False): the standard's own origin is kept")
+                   for s in d["provenance_steps"])
+        p, q = load_profile(name, align=False), standard_profile(name)
+        assert np.array_equal(p.y, q.y) and np.array_equal(p.z, q.z)
+    assert "not aligned" not in " ".join(load_profile("60E1").provenance.steps)
+    # the defaults of read_profile are not "options given"; an unknown keyword is a TypeError
+    assert load_profile("60E1", repair=True, drop_duplicates=False, smoothing=None).name == "60E1"
+    with pytest.raises(ProfileError, match="smoothing='gcv'"):
+        load_profile("S1002", smoothing="gcv")
+    with pytest.raises(TypeError, match="smothing"):
+        load_profile("S1002", smothing=5)
 
 
 def _run(*args):

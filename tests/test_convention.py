@@ -144,7 +144,7 @@ def test_review_2_kind_option_does_not_override_a_weak_rail_head(rail60):
             cv.orient(u, v, kind=[Hint("wheel", "option", "the kind option (wheel)")],
                       z=[Hint("down", "format", "fmt")], y=[Hint("field", "format", "fmt")], label="w")
     y, z = _circle_wheel()
-    fmt = dict(z=[Hint("down", "format", "fmt")], y=[Hint("field", "format", "fmt")], label="w")
+    fmt = {"z": [Hint("down", "format", "fmt")], "y": [Hint("field", "format", "fmt")], "label": "w"}
     for declared in (Hint("wheel", "file", "SIMPACK type = 1"), Hint("wheel", "extension", "the extension .prw")):
         o = cv.orient(y, z, kind=[Hint("wheel", "option", "the kind option (wheel)"), declared], **fmt)
         assert o.kind == "wheel" and o.kind_source == "option"

@@ -33,6 +33,7 @@ Each step is recorded in ``Provenance.steps``.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
@@ -362,7 +363,9 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
         Where the profile is used; None takes a file's own declaration (MiniProf
         ``Side=``, CSV header), else right.
     **options
-        :func:`read_profile` options, for files only.
+        :func:`read_profile` options, for files only: a standard profile refuses any
+        other than ``align=False`` (``ProfileError`` naming them), which keeps its own
+        origin - the canonical one, so nothing moves (recorded).
 
     Raises
     ------
@@ -391,10 +394,16 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
         looks_like_path = path.suffix != "" or "/" in str(spec) or "\\" in str(spec)
         what = f"no such file: {spec}" if looks_like_path else f"{spec!r} is neither a file nor a standard profile"
         raise ProfileError(f"{what} (standard profiles: {', '.join(standards.STANDARD_NAMES)})") from None
-    bad = [k for k, v in options.items() if k not in ("align", "smoothing") and v not in (None, False)]
+    unknown = sorted(set(options) - set(_READ_DEFAULTS))
+    if unknown:
+        raise TypeError(f"load_profile() got unexpected keyword argument(s): {', '.join(unknown)}")
+    bad = [k for k, v in options.items() if k != "align" and v != _READ_DEFAULTS[k]]
     if bad:
+        given = ", ".join(f"{k}={options[k]!r} (CLI {_CLI_FLAGS[k]})" for k in sorted(bad))
         raise ProfileError(
-            f"{spec} is a standard profile; the reading options {', '.join(sorted(bad))} apply to files only"
+            f"reading options apply to files, not to the standard profile {name}: {given}; a standard profile is "
+            "generated from its definition in the canonical frame and interpolated exactly - drop the option, or "
+            "export it to a file first (wrprofile convert) to read that with options"
         )
     profile = standards.standard_profile(str(spec), side=side or "right")
     if kind is not None and profile.kind != kind:
@@ -402,4 +411,19 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
             f"a {profile.kind} given where a {kind} is expected: {spec} is the standard {profile.kind} profile "
             f"{profile.name}"
         )
+    if options.get("align", True) is False:
+        # meaningful, and a no-op: the definition's own origin is the canonical one
+        origin = ("the flange back at y = -70, the taping line at y = 0, z(0) = 0" if profile.kind == "wheel" else
+                  "the top of the head at z = 0 on its centre line y = 0")
+        profile = replace(profile, provenance=profile.provenance.with_step(
+            f"not aligned (align=False): the standard's own origin is kept - it is the canonical one ({origin}), "
+            "so nothing moves"))
     return profile
+
+
+#: Defaults of the reading options of :func:`read_profile` (a standard profile accepts only these).
+_READ_DEFAULTS = {"fmt": None, "units": None, "y_direction": None, "z_direction": None, "align": True,
+                  "smoothing": None, "part": None, "drop_duplicates": False, "repair": True}
+_CLI_FLAGS = {"fmt": "--format/--input-format", "units": "--units", "y_direction": "--y-direction",
+              "z_direction": "--z-direction", "align": "--no-align", "smoothing": "--smoothing", "part": "--part",
+              "drop_duplicates": "--drop-duplicates", "repair": "--no-repair"}
