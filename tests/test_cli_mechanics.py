@@ -6,7 +6,9 @@ import csv
 import json
 import math
 import subprocess
+import re
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -157,6 +159,21 @@ def test_cli_curving_on_the_pair(capsys):
     assert 0 < d["lateral_shift_mm"] < d["flange_contact_y_mm"]
     assert d["status"] == "tread"
     assert d["min_radius_pure_rolling_m"] > 0
+
+
+def test_docs_mechanics_curving_example_is_the_current_output(capsys):
+    """docs/mechanics.md §2 quotes `wrprofile curving --curve-radius 500000 --json`; the numbers must be current."""
+    _pair_cli_available()
+    text = (Path(__file__).resolve().parents[1] / "docs" / "mechanics.md").read_text()
+    block = text[text.index("$ wrprofile curving --curve-radius 500000 --json"):]
+    block = block[:block.index("\n\n")]
+    quoted = dict(re.findall(r"(\w+_(?:mm|m)) ([\d.]+)", block))
+    assert set(quoted) == {"delta_r_required_mm", "lateral_shift_mm", "flange_contact_y_mm", "delta_r_before_flange_mm",
+                           "min_radius_pure_rolling_m"}
+    d = run_json(capsys, ["curving", "--curve-radius", "500000", "--json"])
+    for key, printed in quoted.items():
+        decimals = len(printed.split(".")[1]) if "." in printed else 0
+        assert abs(d[key] - float(printed)) <= 0.5 * 10.0**-decimals + 1e-12, (key, d[key], printed)
 
 
 def test_cli_curving_bad_input(capsys):

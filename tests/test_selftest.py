@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 import warnings
@@ -306,6 +307,47 @@ def test_selftest_en15302_2008_published_cases(shared_data):
     # the hard parts: the E2 jump near 3.0 mm and the E3 jump near 2.5 mm are found
     assert np.any(np.abs(by["E2", "profiles"].jump_y - 2.999) < 0.01)
     assert np.any(np.abs(by["E3", "profiles"].jump_y - 2.496) < 0.01)
+
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def _close_to_printed(value: float, printed: str) -> bool:
+    """``value`` rounds to ``printed`` (half a unit of its last digit)."""
+    decimals = len(printed.split(".")[1]) if "." in printed else 0
+    return abs(value - float(printed)) <= 0.5 * 10.0**-decimals + 1e-12
+
+
+def test_docs_conicity_selftest_table_is_the_current_result(shared_data):
+    """docs/conicity.md's self-test table must be what `wrprofile selftest en15302` gives now."""
+    text = (DOCS / "conicity.md").read_text()
+    rows = re.findall(r"^\| (E\d) \| ([\d.]+) \((\d+), (\d+)\) \| ([\d.]+) \(ŷ = ([\d.]+)\) \| (\d+) \| (\d+)", text, re.M)
+    assert [r[0] for r in rows] == ["E1", "E2", "E3", "E4"]
+    by = {(r.case, r.route): r for r in run_en15302(shared_data / "en15302_2008").results}
+    for case, tab_err, n, unsup, e2e_err, at, outside, supp in rows:
+        tab, e2e = by[case, "tabulated"], by[case, "profiles"]
+        assert _close_to_printed(tab.max_abs_error, tab_err)
+        assert (tab.points_checked, tab.points_unsupported) == (int(n), int(unsup))
+        assert _close_to_printed(e2e.max_abs_error, e2e_err)
+        worst = e2e.amplitude[int(np.argmax(np.abs(e2e.tan_gamma_e - e2e.reference)))]
+        assert worst == pytest.approx(float(at))
+        assert (e2e.points_outside_band, e2e.points_in_supplementary_band) == (int(outside), int(supp))
+
+
+def test_docs_conicity_radial_steering_numbers_are_the_current_output(capsys):
+    text = " ".join((DOCS / "conicity.md").read_text().split())
+    m = re.search(r"flange contact from \|y\| = ([\d.]+) mm, Δr before it ([\d.]+) mm, R_min ([\d.]+) m, "
+                  r"Δr_req\(500 m\) ([\d.]+) mm, candidate coefficient ([\d.]+)", text)
+    assert m, "the S1002/60E1 radial-steering sentence is missing from docs/conicity.md"
+    assert main(["conicity", "--json", "--amplitudes=1:6:0.5"]) == 0
+    c = json.loads(capsys.readouterr().out)["curving"]
+    for side in ("right", "left"):
+        d = c[f"{side}_outer"]
+        assert _close_to_printed(abs(d["flange_contact_y_mm"]), m.group(1))
+        assert _close_to_printed(d["delta_r_before_flange_mm"], m.group(2))
+        assert _close_to_printed(d["min_radius_pure_rolling_m"], m.group(3))
+        assert _close_to_printed(d["rolling_radii_coefficient_candidate"], m.group(5))
+    assert _close_to_printed(c["delta_r_required_mm"], m.group(4))
 
 
 def test_cli_selftest_json(shared_data, capsys):
