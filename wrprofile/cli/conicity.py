@@ -1,8 +1,11 @@
 """``wrprofile conicity``: the equivalent-conicity function of a wheelset (EN 15302).
 
 Δr either from a table (``--delta-r FILE`` with columns ``y_mm,delta_r_mm``) or from the
-contact of a wheel/rail pair (the pair options of ``wrprofile contact``).  The science is
-in :mod:`wrprofile.conicity`; this module reads, prints and writes.
+contact of a wheel/rail pair (the pair options of ``wrprofile contact``; with ``--delta-r``
+they are refused when they differ from their defaults).  For a pair the summary adds the
+radial-steering quantities of ``methods.md`` §4 (from :mod:`wrprofile.curving`) and the
+candidate rolling-radii coefficient of §3.6 (unconfirmed).  The science is in
+:mod:`wrprofile.conicity`; this module checks every option, then computes, prints and writes.
 """
 
 from __future__ import annotations
@@ -64,8 +67,10 @@ def register(sub) -> None:
         help="equivalent conicity tan γe(ŷ) (EN 15302) from a Δr table or a wheel/rail pair",
         description="Equivalent conicity per EN 15302 (methods.md 3): the conicity function over the "
                     "amplitudes, the value at the reference amplitude, the nonlinearity parameter and the "
-                    "Δr jumps. Δr from --delta-r FILE (columns y_mm,delta_r_mm) or from the pair options "
-                    "(default S1002 on 60E1 at 1:40 with roll).",
+                    "Δr jumps with their steps. Δr from --delta-r FILE (columns y_mm,delta_r_mm) or from the pair "
+                    "options (default S1002 on 60E1 at 1:40 with roll); for a pair also the Δr available before "
+                    "flange contact, the smallest radius in pure rolling and the candidate rolling-radii "
+                    "coefficient (unconfirmed) for --curve-radius-m.",
     )
     g = p.add_argument_group("conicity")
     g.add_argument("--delta-r", metavar="FILE",
