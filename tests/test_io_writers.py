@@ -118,3 +118,49 @@ def test_write_is_atomic(tmp_path):
     write_profile(standard_profile("S1002"), target)
     assert target.read_text().startswith("# profile: S1002")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]  # no temporary file left
+
+
+@pytest.mark.parametrize("ext", WHEEL_EXT)
+def test_review_11_side_survives_every_writer(tmp_path, shared_data, ext):
+    """Review defect 11: ``convert left-wheel-v1-pre-dry.whl x.prw`` read back as a right wheel, no step.
+
+    The side is written where the format has a place (CSV header, MiniProf Side=) and as a
+    comment line where it has none (SIMPACK '! side:', KPF '# side:'), and read back.
+    """
+    left = read_profile(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")
+    assert left.side == "left"
+    f = write_profile(left, tmp_path / f"lw{ext}")
+    back = read_profile(f)
+    assert back.side == "left"
+    assert any(s.startswith("side: left (") for s in back.provenance.steps)
+    rail = write_profile(standard_profile("60E1", side="left"), tmp_path / f"r{RAIL_EXT[WHEEL_EXT.index(ext)]}")
+    assert read_profile(rail).side == "left"
+
+
+@pytest.mark.parametrize("ext", RAIL_EXT)
+@pytest.mark.parametrize("lam", [0.0, 0.5, "gcv", None])
+def test_review_11_smoothing_survives_every_writer(tmp_path, shared_data, ext, lam):
+    """Review defect 11: an interpolated rail came back auto-smoothed through .ban and .rail.
+
+    Every writer now records the smoothing (CSV header, SIMPACK approx.smooth = 0 or a
+    '! smoothing:' comment, KPF '# smoothing:' comment, MiniProf Smoothing= key).
+    """
+    p = read_profile(shared_data / "contact" / "avg_HR.BAN", smoothing=lam)
+    back = read_profile(write_profile(p, tmp_path / f"r{ext}"))
+    assert back.smoothing == lam
+    assert back.smoothing_description.split(";")[0] == p.smoothing_description.split(";")[0]
+
+
+def test_review_11_standard_profiles_come_back_interpolated(tmp_path):
+    """An analytic profile is interpolated; formats that cannot say "analytic" carry smoothing 0."""
+    for ext in RAIL_EXT[1:]:
+        back = read_profile(write_profile(standard_profile("60E1"), tmp_path / f"r{ext}"))
+        assert back.smoothing == 0.0, ext
+
+
+def test_review_11_a_file_without_side_says_the_default(tmp_path):
+    s = standard_profile("S1002")
+    f = tmp_path / "plain.csv"
+    f.write_text("".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(s.y[::4], s.z[::4])))
+    p = read_profile(f)
+    assert p.side == "right" and any(x.startswith("side: right (the default") for x in p.provenance.steps)

@@ -17,7 +17,7 @@ import numpy as np
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
 
-__all__ = ["RawProfile", "read_text", "split_numbers", "NUMBER_SPLIT"]
+__all__ = ["RawProfile", "read_text", "split_numbers", "NUMBER_SPLIT", "smoothing_text", "parse_smoothing"]
 
 #: Separators between numbers in a data row: commas, semicolons, blanks, tabs.
 NUMBER_SPLIT = re.compile(r"[,;\s]+")
@@ -106,3 +106,40 @@ def split_numbers(text: str) -> list[float] | None:
         return [float(p) for p in parts]
     except ValueError:
         return None
+
+
+def smoothing_text(profile) -> str:
+    """The smoothing of a profile as the writers record it: ``auto``, ``gcv`` or a number.
+
+    An analytic profile is interpolated (:class:`~wrprofile.profile.Profile`), so formats that
+    cannot say "analytic" record ``0.0``: read back, the curve is the same interpolating
+    spline through the same points.
+    """
+    if profile.analytic or profile.smoothing == 0:
+        return "0.0"
+    if profile.smoothing is None:
+        return "auto"
+    return "gcv" if profile.smoothing == "gcv" else repr(float(profile.smoothing))
+
+
+def parse_smoothing(text: str, where: str):
+    """``auto`` -> None, ``gcv`` -> ``"gcv"``, a non-negative number -> float (first word of ``text``).
+
+    Raises
+    ------
+    ProfileFormatError
+        Anything else; the message names ``where`` (file and key).
+    """
+    t = text.strip().lower()
+    word = t.split()[0] if t else ""
+    if word in ("", "none", "auto", "automatic"):
+        return None
+    if word == "gcv":
+        return "gcv"
+    try:
+        v = float(word)
+    except ValueError:
+        v = float("nan")
+    if not (v >= 0 and v < float("inf")):
+        raise ProfileFormatError(f"{where}: smoothing {text.strip()!r} must be auto, gcv or a number >= 0")
+    return v

@@ -11,6 +11,8 @@ plain columns.
 
 Writing (:func:`format_kpf`): ``Y = -y``, ``Z = z`` in order of increasing ``Y`` (the
 manual's example starts at the field side of a wheel), ``#`` comment header, 10 decimals.
+Two comment lines carry what KPF has no field for, and are read back: ``# side: left|right``
+and ``# smoothing: auto|gcv|VALUE`` (``0.0`` for an interpolated or analytic profile).
 The lateral origin is the canonical one (taping line / head centre line as aligned), not
 GENSYS's ADJUST_ZERO position.
 """
@@ -23,7 +25,7 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.io._raw import RawProfile, parse_smoothing, smoothing_text, split_numbers
 from wrprofile.profile import Profile
 
 __all__ = ["parse_kpf_text", "format_kpf"]
@@ -38,10 +40,14 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
     """
     rows = []
     comments = []
+    notes: dict = {}  # "# side: left" / "# smoothing: 0.0" comment lines written by wrprofile
     for lineno, ln in enumerate(text.splitlines(), start=1):
         body, _, comment = ln.partition("#")
         if comment.strip():
             comments.append(comment.strip())
+            k, sep, v = comment.partition(":")
+            if not body.strip() and sep and k.strip().lower() in ("side", "smoothing"):
+                notes[k.strip().lower()] = (v.strip(), lineno)
         s = body.strip()
         if not s:
             continue
@@ -57,6 +63,17 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
     if ext in (".wheel", ".rail"):
         k = ext[1:]
         kind.append(Hint(k, "extension", f"the GENSYS KPF extension {ext}"))
+    side = smoothing = None
+    why = ""
+    if "side" in notes:
+        v, lineno = notes["side"]
+        if v.lower() not in ("left", "right"):
+            raise ProfileFormatError(f"{path}: line {lineno}: '# side: {v}' must be left or right")
+        side = Hint(v.lower(), "file", f"the comment '# side: {v.lower()}' of the KPF file (line {lineno})")
+    if "smoothing" in notes:
+        v, lineno = notes["smoothing"]
+        smoothing = parse_smoothing(v, f"{path}: line {lineno} '# smoothing: {v}'")
+        why = f"the comment '# smoothing: {v}' of the KPF file (line {lineno}, written by wrprofile)"
     fy = Hint("track", "format", "the GENSYS KPF convention (+Y towards the track centre)")
     fz = Hint("down", "format", "the GENSYS KPF convention (+Z downwards)")
     return RawProfile(
@@ -74,6 +91,9 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
         steps=[f"read GENSYS KPF file: {len(rows)} points"],
         source="; ".join(comments[:3]),
         metadata={"comments": comments},
+        side=side,
+        smoothing=smoothing,
+        smoothing_reason=why,
     )
 
 
@@ -84,6 +104,8 @@ def format_kpf(profile: Profile, file_name: str) -> str:
         f"# {file_name}: {profile.name} written by wrprofile (GENSYS KPF, {what})",
         "# Y positive towards the track centre, Z positive downwards, mm",
         f"# source: {profile.provenance.source}".replace("\n", " "),
+        f"# side: {profile.side}",
+        f"# smoothing: {smoothing_text(profile)}",
     ]
     head += [f"# step: {s}" for s in profile.provenance.steps]
     Y, Z = -profile.y[::-1], profile.z[::-1]

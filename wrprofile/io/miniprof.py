@@ -27,7 +27,8 @@ The header values ``Sd``, ``Sh``, ``qR`` are kept as metadata only: they need no
 points (``Car7216_0001r.whl``), and wrprofile recomputes the measures from the points.
 
 Writing (:func:`format_miniprof`): keyword layout, ``ColumnDef=X,Y``, the conventions
-above, 10 decimals.
+above, 10 decimals; ``Side=L|R`` and a ``Smoothing=auto|gcv|VALUE`` key (not a MiniProf
+key: wrprofile's smoothing, ``0.0`` for an interpolated or analytic profile), both read back.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.io._raw import RawProfile, parse_smoothing, smoothing_text, split_numbers
 from wrprofile.profile import Profile
 
 __all__ = ["parse_miniprof_text", "format_miniprof", "looks_like_miniprof"]
@@ -278,6 +279,9 @@ def _parse_keyword(text: str, path: Path) -> RawProfile:
     raw = RawProfile(name=path.stem, u=data[:, 0], v=data[:, 1], **base)
     if side in ("L", "R", "LEFT", "RIGHT"):
         raw.side = Hint("left" if side.startswith("L") else "right", "file", f"the MiniProf header Side={side}")
+    if meta.get("Smoothing", "").strip():  # written by wrprofile (no MiniProf key for it)
+        raw.smoothing = parse_smoothing(meta["Smoothing"], f"{path}: header Smoothing={meta['Smoothing']}")
+        raw.smoothing_reason = f"the header Smoothing={meta['Smoothing']} (written by wrprofile)"
     return raw
 
 
@@ -378,6 +382,7 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
         "Yoffset=0.0000",
         "ColumnDef=X,Y",
         f"XYPoints={profile.n_points}",
+        f"Smoothing={smoothing_text(profile)}",
     ]
     if profile.kind == "rail":
         head.append("Rail=" + ("left" if profile.side == "left" else "right"))

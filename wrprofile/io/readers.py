@@ -204,12 +204,14 @@ def build_profile(
             steps.append(f"side: {side} ({raw.side.reason})")
         else:
             side = "right"
+            steps.append("side: right (the default: the file declares no side; pass side= (CLI --side) if it is "
+                         "a left profile)")
     elif raw.side is not None and raw.side.value != side:
         steps.append(f"side: {side} (given; {raw.side.reason} says {raw.side.value})")
     if smoothing is None and raw.smoothing is not None:
         smoothing = raw.smoothing
-        steps.append(f"smoothing lam = {smoothing:g} ({raw.smoothing_reason or 'from the file'}; pass smoothing= to "
-                     "override)")
+        what = "generalised cross-validation" if smoothing == "gcv" else f"lam = {smoothing:g}"
+        steps.append(f"smoothing: {what} ({raw.smoothing_reason or 'from the file'}; pass smoothing= to override)")
     prov = Provenance(source=raw.source or raw.layout, file=raw.file, format=raw.format, steps=tuple(steps))
     profile = Profile(raw.name, y, z, kind=o.kind, side=side, provenance=prov, smoothing=smoothing,
                       analytic=raw.analytic)

@@ -26,7 +26,9 @@ choice of :class:`wrprofile.profile.Profile` instead).
 
 Writing (:func:`format_simpack`): canonical points, all options neutral,
 ``units.len.f = 1000``; ``approx.smooth = 0`` for interpolated (analytic) profiles, left
-out for smoothed ones so that reading the file back smooths it the same way.
+out for smoothed ones so that reading the file back smooths it the same way.  Two comment
+lines carry what SIMPACK has no key for, and are read back: ``! side: left|right`` and,
+for a fixed ``lam`` or ``gcv``, ``! smoothing: VALUE`` (``approx.smooth = 0`` wins).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import RawProfile, split_numbers
+from wrprofile.io._raw import RawProfile, parse_smoothing, smoothing_text, split_numbers
 from wrprofile.profile import Profile
 
 __all__ = ["parse_simpack_text", "format_simpack", "apply_spline_options", "looks_like_simpack"]
@@ -69,6 +71,7 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
     """
     header: dict = {}
     spline: dict = {}
+    notes: dict = {}  # "! side: left" / "! smoothing: 0.0" comment lines written by wrprofile
     rows: list[list[float]] = []
     masked = 0
     section: list[str] = []
@@ -76,6 +79,11 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
         raw = ln.strip()
         if "point" in section and raw.startswith("%"):
             masked += 1
+            continue
+        if raw.startswith("!"):
+            k, sep, v = raw[1:].partition(":")
+            if sep and k.strip().lower() in ("side", "smoothing"):
+                notes[k.strip().lower()] = (v.strip(), lineno)
             continue
         s = raw.split("!", 1)[0].strip()
         if not s:
@@ -123,9 +131,21 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
     sm = spline.get("approx.smooth")
     if isinstance(sm, float) and sm == 0.0:
         smoothing, why = 0.0, "SIMPACK approx.smooth = 0: the file asks for interpolation, no smoothing"
+    elif "smoothing" in notes:
+        text_, lineno = notes["smoothing"]
+        smoothing = parse_smoothing(text_, f"{path}: line {lineno} '! smoothing: {text_}'")
+        why = f"the comment '! smoothing: {text_}' (line {lineno}, written by wrprofile)"
+        if sm is not None:
+            why += f"; approx.smooth = {sm} not used (SIMPACK's own smoothing scale)"
     elif sm is not None:
         steps.append(f"approx.smooth = {sm} not used (SIMPACK's own smoothing scale); the strength is chosen "
                      "automatically (discrepancy principle)")
+    side = None
+    if "side" in notes:
+        text_, lineno = notes["side"]
+        if text_.lower() not in ("left", "right"):
+            raise ProfileFormatError(f"{path}: line {lineno}: '! side: {text_}' must be left or right")
+        side = Hint(text_.lower(), "file", f"the comment '! side: {text_.lower()}' of the SIMPACK file (line {lineno})")
     if np.any(w != 1.0):
         steps.append("point weights of the file ignored")
     units = None
@@ -149,6 +169,7 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
         steps=steps,
         source=str(comment),
         metadata={"header": header, "spline": spline},
+        side=side,
         smoothing=smoothing,
         smoothing_reason=why,
     )
@@ -236,6 +257,9 @@ def format_simpack(profile: Profile, file_name: str) -> str:
         "! SIMPACK rail-wheel profile written by wrprofile (canonical frame: +y field side, +z down, mm)",
         f"! File Name : {file_name}",
     ]
+    lines += [f"! side: {profile.side}"]
+    if not interpolated and profile.smoothing is not None:
+        lines += [f"! smoothing: {smoothing_text(profile)}"]
     lines += [f"! step: {s}" for s in profile.provenance.steps]
     lines += [
         "header.begin",
