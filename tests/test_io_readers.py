@@ -323,3 +323,16 @@ def test_csv_semicolons_with_decimal_commas(tmp_path):
     f.write_text("y;z\n" + "".join(f"{a:.6f};{b:.6f}\n".replace(".", ",") for a, b in zip(s.y[::4], s.z[::4])))
     p = read_profile(f)
     assert np.abs(p.y - s.y[::4]).max() < 1e-5 and p.kind == "wheel"
+
+
+def test_review_13_csv_step_names_a_column_header_without_metadata(tmp_path):
+    """Review defect 13: a file with a ``y_mm,z_mm`` line was reported as "plain columns without header"."""
+    s = standard_profile("S1002")
+    rows = "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(s.y[::4], s.z[::4]))
+    named, plain, meta = tmp_path / "named.csv", tmp_path / "plain.csv", tmp_path / "meta.csv"
+    named.write_text("y_mm,z_mm\n" + rows)
+    plain.write_text(rows)
+    meta.write_text("# kind: wheel\ny_mm,z_mm\n" + rows)
+    assert read_profile(named).provenance.steps[1].startswith("read column header y_mm,z_mm, no '#' metadata, ")
+    assert read_profile(plain).provenance.steps[1].startswith("read plain columns without header, ")
+    assert read_profile(meta).provenance.steps[1].startswith("read canonical CSV with '# key: value' header, ")

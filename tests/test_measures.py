@@ -105,6 +105,9 @@ def test_wheel_measures_bad_input(s1002):
     mirrored = Profile("mirrored", -s1002.y[::-1], s1002.z[::-1], kind="wheel", analytic=True)
     with pytest.raises(ConventionError, match="mirrored or upside down"):
         ms.wheel_measures(mirrored, flange_back="frame")
+    upside_down = Profile("upside", s1002.y, -s1002.z, kind="wheel", analytic=True)
+    with pytest.raises(ConventionError, match="mirrored or upside down"):
+        ms.wheel_measures(upside_down, flange_back="frame")
     with pytest.raises(ProfileError, match="taping_line_offset must be a positive"):
         ms.wheel_measures(s1002, taping_line_offset=-70.0)
     # a wheel whose data stop below the Sd height on the flank
@@ -428,3 +431,14 @@ def test_profiles_3_6_mbench_uic60_via_the_package_reader(shared_data):
     r = read_profile(shared_data / "contact" / "MBench_UIC60_v3.prr", align=False, smoothing=0)
     c = ms.compare_profiles(r, _inclined(st.standard_profile("UIC60-21/52"), 40))
     assert c.max_distance <= 0.017 and c.fitted_max_distance <= 0.010 + 5e-4
+
+
+def test_review_13_flangeless_wheel_note_says_no_flange(shared_data):
+    """Review defect 13: circ_r100.prw (a flangeless test wheel, contact/README.md) was called
+    "mirrored or upside down"; it has no flange, so the flange measures do not apply."""
+    from wrprofile.io import read_profile
+
+    p = read_profile(shared_data / "contact" / "circ_r100.prw")
+    with pytest.raises(ProfileError, match="no flange found: flange measures do not apply") as info:
+        ms.wheel_measures(p)
+    assert type(info.value) is ProfileError and "mirrored" not in str(info.value)

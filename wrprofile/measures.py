@@ -304,10 +304,13 @@ def wheel_measures(
     ProfileKindError
         Not a wheel.
     ConventionError
-        The largest ``z`` (flange tip) is not on the flange side of the taping line.
+        The largest ``z`` (flange tip) is not on the flange side of the taping line and
+        the points have a flange (the wheel is mirrored or upside down).
     ProfileError
-        ``flange_back="face"`` but the data do not reach the face; the flank does not
-        reach the ``Sd`` or ``qR`` heights; unknown ``flange_back``.
+        No flange in the points (a flangeless or test wheel, ``circ_r100.prw``: "no flange
+        found: flange measures do not apply"); ``flange_back="face"`` but the data do not
+        reach the face; the flank does not reach the ``Sd`` or ``qR`` heights; unknown
+        ``flange_back``.
 
     References
     ----------
@@ -343,6 +346,13 @@ def wheel_measures(
     y_back = y_in if ref == "face" else -offset
     y_tl = y_back + offset
     if not (y_tip < y_tl):
+        from wrprofile.convention import find_flange
+
+        if find_flange(profile.y, profile.z) is None and find_flange(profile.y, -profile.z) is None:
+            raise ProfileError(
+                f"{label}: no flange found: flange measures do not apply (the points show no flange in either "
+                f"vertical direction - a flangeless or test wheel; its largest z is at y={y_tip:.3f} mm)"
+            )
         raise ConventionError(
             f"{label}: the flange tip (largest z, at y={y_tip:.3f} mm) is not on the flange side of the taping line "
             f"(y={y_tl:.3f} mm); the wheel is mirrored or upside down - check its convention"

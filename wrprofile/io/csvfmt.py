@@ -177,8 +177,13 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         steps.append(f"CSV header: {', '.join(f'{k}: {v[-1]}' for k, v in header.items() if k != 'step')}")
     if "step" in header:
         steps.extend(f"(recorded in the file) {s}" for s in header["step"])
-    layout = "canonical CSV with '# key: value' header" if header else "plain columns without header"
-    steps.insert(0, f"read {layout}, {len(rows)} points" + (f", columns {names}" if names else ""))
+    if header:
+        layout = "canonical CSV with '# key: value' header"
+    elif names is not None:
+        layout = f"column header {','.join(names)}, no '#' metadata"
+    else:
+        layout = "plain columns without header"
+    steps.insert(0, f"read {layout}, {len(rows)} points" + (f", columns {names}" if names and header else ""))
     return RawProfile(
         name=h.get("profile") or h.get("name") or path.stem,
         file=str(path),
