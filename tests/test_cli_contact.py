@@ -98,3 +98,15 @@ def test_plot_functions_return_artists():
     assert len(plot_contact_angle(t, ax)) == 2
     assert plot_profile(t.setup.wheel_right, ax).get_label() == "S1002"
     plt.close(fig)
+
+
+def test_doubtful_lateral_reference_is_reported_once(shared_data, tmp_path, capsys):
+    """A wheel whose flange back is not in the data and whose Sd is implausible: a warning on stderr."""
+    from wrprofile.io import read_profile
+
+    w = read_profile(shared_data / "contact" / "MBench_S1002_v3.prw")
+    f = tmp_path / "shifted.csv"
+    f.write_text("y_mm,z_mm\n" + "".join(f"{y + 10.0:.6f},{z:.6f}\n" for y, z in zip(w.y, w.z)))
+    main(["contact", "--wheel", str(f), "--y=-1:1:1"])
+    err = capsys.readouterr().err
+    assert err.count("lateral reference is probably wrong") == 1

@@ -103,6 +103,8 @@ def analyse_wheel(path, options: FleetOptions = FleetOptions()) -> dict:
 
 def _analyse_into(row: dict, path, options: FleetOptions) -> None:
     """Fill ``row`` for the wheel in ``path``; errors become the row's status."""
+    import warnings
+
     from wrprofile.assembly import Setup, lateral_play
     from wrprofile.conicity import conicity_function
     from wrprofile.contact import contact_table
@@ -111,6 +113,9 @@ def _analyse_into(row: dict, path, options: FleetOptions) -> None:
 
     try:
         wheel = load_profile(str(path), kind="wheel")
+        for step in wheel.provenance.steps:  # doubtful conventions go to the notes column
+            if step.startswith("warning:"):
+                warnings.warn(step, stacklevel=2)
         row["wheel"], row["side"] = wheel.name, wheel.side
         row["smoothing"] = wheel.smoothing_description
         m = wheel_measures(wheel)

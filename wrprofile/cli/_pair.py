@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 
@@ -86,6 +87,16 @@ def load_pair_profile(spec: str, kind: str, side: str, *, align: bool = True):
     return load_profile(spec, kind=kind, side=side, align=False)
 
 
+def _print_profile_warnings(profiles) -> None:
+    """Doubtful conventions found while reading (provenance steps 'warning: ...') go to stderr, once each."""
+    seen = set()
+    for p in profiles:
+        for step in p.provenance.steps:
+            if step.startswith("warning:") and (p.label, step) not in seen:
+                seen.add((p.label, step))
+                print(f"wrprofile: {p.label}: {step}", file=sys.stderr)
+
+
 def setup_from_args(args) -> Setup:
     """The :class:`~wrprofile.assembly.Setup` described by the pair options."""
     wl = args.wheel_left or args.wheel or "S1002"
@@ -99,12 +110,16 @@ def setup_from_args(args) -> Setup:
                              f"{args.inclination}: give one of them")
         inclination = Inclination(0.0, already_inclined=True, label="inclined")
     r0 = args.r0 if args.r0 is not None else DEFAULTS["r0"]
-    return Setup(
+    profiles = dict(
         wheel_left=load_pair_profile(wl, "wheel", "left"),
         wheel_right=load_pair_profile(wr, "wheel", "right"),
         # rails placed by their origins keep the files' own origins
         rail_left=load_pair_profile(rl, "rail", "left", align=args.rail_origin_offset is None),
         rail_right=load_pair_profile(rr, "rail", "right", align=args.rail_origin_offset is None),
+    )
+    _print_profile_warnings(profiles.values())
+    return Setup(
+        **profiles,
         gauge=args.gauge,
         gauge_depth=args.gauge_depth,
         inclination=inclination,
