@@ -29,6 +29,7 @@ import tracemalloc  # noqa: E402
 import numpy as np  # noqa: E402
 
 from wrprofile.assembly import Setup  # noqa: E402
+from wrprofile import contact as _contact  # noqa: E402
 from wrprofile.contact import _prepare_side, contact_table  # noqa: E402
 from wrprofile.standards import standard_profile  # noqa: E402
 
@@ -50,7 +51,7 @@ def brute_force_no_roll(setup: Setup, y: np.ndarray) -> np.ndarray:
         sd = _prepare_side(setup, side)
         u, zw = sd.u_tab, sd.zw_tab
         yt = y[:, None] + sd.sign * (sd.e + u)[None, :]
-        zr = np.interp(yt, sd.yr_tab, sd.zr_tab, left=np.inf, right=np.inf)
+        zr = np.interp(sd.sign * yt, sd.yr_tab, sd.zr_tab, left=np.inf, right=np.inf)
         g = zr - (sd.r0 + zw)[None, :]
         k = np.argmin(g, axis=1)
         out.append(sd.r0 + zw[k])
@@ -66,11 +67,18 @@ def main(argv=None) -> int:
     r = args.repeat
 
     t_roll = median_time(lambda: contact_table(setup, y), r)
+
+    def cold():  # without the lookup tables of the profiles cached from an earlier call
+        _contact._TABLE_CACHE.clear()
+        contact_table(setup, y)
+
+    t_cold = median_time(cold, r)
     t_roll_nj = median_time(lambda: contact_table(setup, y, refine_jumps=False), r)
     t_noroll = median_time(lambda: contact_table(setup, y, roll=False), r)
     t_brute = median_time(lambda: brute_force_no_roll(setup, y), r)
     print("S1002 on 60E1 at 1:40, 2,001 shifts (-10..10 mm, 0.01 mm), median of", r, "runs, one core")
     print(f"  with roll, jumps refined      {t_roll * 1e3:8.1f} ms  ({t_roll / y.size * 1e3:.4f} ms per shift)")
+    print(f"  same, tables not cached (cold) {t_cold * 1e3:8.1f} ms")
     print(f"  with roll, no jump refinement {t_roll_nj * 1e3:8.1f} ms")
     print(f"  no roll, jumps refined        {t_noroll * 1e3:8.1f} ms")
     print(f"  baseline brute force, no roll {t_brute * 1e3:8.1f} ms  (ratio with-roll / baseline = {t_roll / t_brute:.2f})")

@@ -72,9 +72,11 @@ JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
 ROLL_TOL = 1e-8
+SEED_ROLL_TOL = 1e-4  # [mm] |δ_R - δ_L| for the seed rows (a roll error of ~1e-7 rad)
 STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
+VERIFY_SKIP = 1.5e-5  # [rad] (0.06 mm - tolerance) / 3000 mm/rad, see _solve
 VERIFY_MARGIN = 0.012  # [mm] above the coarse-grid error h^2 / (8 R) = 0.0096 mm (h = 1 mm, R = 13 mm)
-LOCAL_ROLL_STEP = 1e-4  # [rad] roll steps below this only re-search near the known candidates (r0 * 1e-4 = 0.05 mm)
+LOCAL_ROLL_STEP = 2e-3  # [rad] roll steps below this only re-search near the known candidates (r0 * 1e-4 = 0.05 mm)
 _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
 _SIDES = ("left", "right")
@@ -99,7 +101,7 @@ class _Side:
     sw_tab: np.ndarray  # wheel arc length at u_tab
     u_coarse: np.ndarray
     zw_coarse: np.ndarray
-    yr_tab: np.ndarray  # rail surface in the track frame, y increasing
+    yr_tab: np.ndarray  # rail surface, lateral ``sign * y_t`` (towards the field side), increasing
     zr_tab: np.ndarray
     sr_tab: np.ndarray  # rail arc length at yr_tab
     analytic: bool  # both profiles sampled from exact definitions
@@ -118,9 +120,36 @@ def _monotone_run(v: np.ndarray) -> slice:
     return slice(starts[k], stops[k] + 1)
 
 
+_TABLE_CACHE: dict = {}
+_TABLE_CACHE_SIZE = 32
+
+
+def _cached(key, build):
+    """Lookup tables of immutable profiles, reused across calls (a fleet of wheels on one
+    rail prepares the rail once); keyed by the profiles' content."""
+    hit = _TABLE_CACHE.get(key)
+    if hit is None:
+        hit = build()
+        if len(_TABLE_CACHE) >= _TABLE_CACHE_SIZE:
+            _TABLE_CACHE.pop(next(iter(_TABLE_CACHE)))
+        _TABLE_CACHE[key] = hit
+    return hit
+
+
 def _prepare_side(setup: Setup, side: str) -> _Side:
     sign = 1.0 if side == "right" else -1.0
     wheel, rail = setup.wheel(side), setup.rail(side)
+    u_tab, zw_tab, sw_tab, u_coarse, zw_coarse = _cached(("wheel", wheel.content_key), lambda: _wheel_tables(wheel))
+    placement, yr, zr, sr = _cached(
+        ("rail", rail.content_key, side, setup.inclination.applied_angle, setup.gauge, setup.gauge_depth,
+         setup.rail_origin_offset),
+        lambda: _rail_tables(setup, side, sign))
+    return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
+                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr, bool(wheel.analytic and rail.analytic),
+                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
+
+
+def _wheel_tables(wheel):
     lo, hi = wheel.band
     n = int(math.floor((hi - lo) / _WHEEL_TABLE)) + 1
     u_tab = lo + _WHEEL_TABLE * np.arange(n)
@@ -128,14 +157,19 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     _, zw_tab = wheel.curve(sw_tab)
     step = max(1, int(round(COARSE_STEP / _WHEEL_TABLE)))
     u_coarse, zw_coarse = u_tab[::step], zw_tab[::step]
+    return u_tab, zw_tab, sw_tab, u_coarse, zw_coarse
 
+
+def _rail_tables(setup: Setup, side: str, sign: float):
+    rail = setup.rail(side)
     placement = rail_placement(setup, side)
     total = rail.arc_length[-1]
     s = np.linspace(0.0, total, max(int(total / _DENSE) + 1, 4 * rail.n_points))
     yc, zc = rail.curve(s)
     yt, zt = placement.to_track(yc, zc, sign)
-    if sign < 0:
-        yt, zt, s = yt[::-1], zt[::-1], s[::-1]
+    # the table is kept in side-local lateral coordinates (sign * y_t, towards the field
+    # side), so that mirrored sides run through bitwise mirrored arithmetic
+    yt = sign * yt
     run = _monotone_run(yt)
     yt, zt, s = yt[run], zt[run], s[run]
     # uniform lateral grid: the gap evaluation indexes it directly instead of searching
@@ -143,9 +177,7 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     yr = yt[0] + _DENSE * np.arange(m)
     zr = np.interp(yr, yt, zt)
     sr = np.interp(yr, yt, s)
-    return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
-                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr, bool(wheel.analytic and rail.analytic),
-                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
+    return placement, yr, zr, sr
 
 
 # ---------------------------------------------------------------------- one side, many shifts
@@ -157,7 +189,7 @@ def _gap(sd: _Side, u, zw, y, c, s):
     """
     Y = sd.sign * (sd.e + u)
     Z = sd.r0 + zw
-    x = (y + Y * c - Z * s - sd.yr_tab[0]) * (1.0 / _DENSE)
+    x = (sd.sign * (y + Y * c - Z * s) - sd.yr_tab[0]) * (1.0 / _DENSE)
     i = np.floor(x)
     out = (i < 0) | (i > sd.yr_tab.size - 2)
     i = np.clip(i, 0, sd.yr_tab.size - 2).astype(np.intp)
@@ -170,7 +202,7 @@ def _coarse_slice(sd: _Side, y, c, s) -> slice:
     """The coarse wheel points that can lie above the rail for any of the shifts."""
     margin = 3.0 + 40.0 * float(np.max(np.abs(s)))  # flange height * roll, plus slack [mm]
     ends = []
-    for yr in (sd.yr_tab[0], sd.yr_tab[-1]):
+    for yr in (sd.sign * sd.yr_tab[0], sd.sign * sd.yr_tab[-1]):
         # y_t = y + sign (e + u) c - (r0 + z) s  solved for u with z = 0
         u = sd.sign * (yr - y + sd.r0 * s) / c - sd.e
         ends.append(u)
@@ -274,7 +306,7 @@ def _start(sd: _Side, u, y, c, s):
     sw = np.interp(u, sd.u_tab, sd.sw_tab)
     zw = np.interp(u, sd.u_tab, sd.zw_tab)
     Y, Z = sd.sign * (sd.e + u), sd.r0 + zw
-    sr = np.interp(y + Y * c - Z * s, sd.yr_tab, sd.sr_tab)
+    sr = np.interp(sd.sign * (y + Y * c - Z * s), sd.yr_tab, sd.sr_tab)
     return sw, sr
 
 
@@ -307,7 +339,7 @@ def _polish(sd: _Side, sw, sr, y, c, s, iterations):
     if bad.any():
         sw = np.where(bad, sw0, sw)
         wy = _wheel_jet(sd, sw, y, c, s)[0][0]
-        sr = np.where(bad, np.interp(wy, sd.yr_tab, sd.sr_tab), sr)
+        sr = np.where(bad, np.interp(sd.sign * wy, sd.yr_tab, sd.sr_tab), sr)
     (wy, wz), (ty_w, tz_w), _ = _wheel_jet(sd, sw, y, c, s)
     (ry, rz), _, _ = _rail_jet(sd, sr)
     return sw, sr, rz - wz, (wy, wz, ty_w, tz_w)
@@ -393,7 +425,8 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
     return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
 
 
-def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0):
+def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0, *,
+           roll_tol: float = None, verify: bool = True):
     """Both sides for shifts ``y``: roll angle and side states.
 
     Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ``) inside the bracket
@@ -410,6 +443,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     sr_ = _solve_side(R, y, phi, tolerance)
     if not roll:
         return phi, sl, sr_
+    phi_full = phi.copy()  # roll at each row's last full search
     if bracket is None:
         lo, hi = np.full(n, -0.1), np.full(n, 0.1)
     else:  # a given bracket of one equilibrium (see _lowest_equilibrium)
@@ -430,7 +464,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         if it > 0:
             sl.put(active, cur_l)
             sr_.put(active, cur_r)
-        done = np.abs(f) < ROLL_TOL
+        done = np.abs(f) < (ROLL_TOL if roll_tol is None else roll_tol)
         # update the bracket; Illinois: halve the stale end's value when one end moves twice
         up = f > 0
         sp = side_prev[active]
@@ -472,6 +506,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         if rows_full.size:
             parts_l.append(_solve_side(L, y[rows_full], phi[rows_full], tolerance))
             parts_r.append(_solve_side(R, y[rows_full], phi[rows_full], tolerance))
+            phi_full[rows_full] = phi[rows_full]
         active = np.concatenate((rows_local, rows_full))
         cur_l, cur_r = _concat(parts_l), _concat(parts_r)
     else:  # pragma: no cover - Newton with regula falsi always converges
@@ -479,7 +514,15 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     # The polish-only iterations follow the candidates found at the start; if the roll moved
     # far from there, another basin may now be lower.  The coarse grid (error below
     # VERIFY_MARGIN) shows it; such rows are solved again from a full search at their roll.
-    wrong = (_coarse_delta(L, y, phi) < sl.delta - VERIFY_MARGIN) | (_coarse_delta(R, y, phi) < sr_.delta - VERIFY_MARGIN)
+    # Only rows whose roll moved more than VERIFY_SKIP since their last full search can
+    # have changed basin: the candidates held every basin within tolerance + COARSE_MARGIN
+    # (0.06 mm) of the minimum, and two basins' gaps drift apart by at most ~3000 mm/rad.
+    moved = np.flatnonzero(np.abs(phi - phi_full) > VERIFY_SKIP) if verify else np.zeros(0, dtype=np.intp)
+    wrong = np.zeros(n, dtype=bool)
+    if moved.size:
+        ym, pm = y[moved], phi[moved]
+        wrong[moved] = (_coarse_delta(L, ym, pm) < sl.delta[moved] - VERIFY_MARGIN) | (
+            _coarse_delta(R, ym, pm) < sr_.delta[moved] - VERIFY_MARGIN)
     if wrong.any() and depth < 2:
         rows = np.flatnonzero(wrong)
         b = None if bracket is None else (bracket[0][rows], bracket[1][rows])
@@ -847,7 +890,8 @@ def _evaluate(sides, y, roll, tolerance, phi0=None, equilibria: bool = True):
     """
     if roll and phi0 is None and y.size > 4 * _SEED_STRIDE:
         seed = np.unique(np.r_[np.arange(0, y.size, _SEED_STRIDE), y.size - 1])
-        phi_seed, _, _ = _solve(sides, y[seed], roll, tolerance)
+        # only a starting guess: a looser tolerance and no verification
+        phi_seed, _, _ = _solve(sides, y[seed], roll, tolerance, roll_tol=SEED_ROLL_TOL, verify=False)
         phi0 = np.interp(y, y[seed], phi_seed)
     phi, sl, sr = _solve(sides, y, roll, tolerance, phi0)
     if roll and equilibria and _may_have_several_equilibria(sides):

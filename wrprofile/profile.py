@@ -224,6 +224,13 @@ class Profile:
 
     # ------------------------------------------------------------------ the curve
     @cached_property
+    def content_key(self) -> tuple:
+        """Hashable identity of the curve (points, smoothing, analytic flag) for caches."""
+        import hashlib
+
+        return (hashlib.sha1(self.y.tobytes() + self.z.tobytes()).hexdigest(), self.smoothing, self.analytic)
+
+    @cached_property
     def arc_length(self) -> np.ndarray:
         """Chord-length parameter ``s`` of the points [mm], starting at 0."""
         d = np.hypot(np.diff(self.y), np.diff(self.z))
