@@ -224,7 +224,7 @@ def test_cli_conicity_pair_radial_steering_and_rolling_radii_candidate(capsys, s
         assert any(u.startswith("rolling-radii coefficient: definition unconfirmed") for u in s["unconfirmed"])
     assert main(["conicity", "--amplitudes=1:6:0.5"]) == 0
     out = capsys.readouterr().out
-    assert "right rail outside: flange contact from y = +6.230 mm" in out
+    assert "right rail outside: flange contact from y = +6.260 mm" in out
     assert "rolling-radii coefficient (candidate, unconfirmed)" in out
 
 

@@ -62,7 +62,7 @@ DEFAULT_TOLERANCE = 0.01
 FLANGE_ANGLE_THRESHOLD = math.radians(45.0)
 
 COARSE_STEP = 1.0  # [mm] wheel-point spacing of the coarse search
-COARSE_MARGIN = 0.05  # [mm] slack on the coarse gap (grid error h^2/(8R): 1 mm at R = 13 mm gives 0.01)
+COARSE_MARGIN = 0.05  # [mm] slack on the coarse gap (grid error h^2 (1/R_w + 1/R_r) / 8 <= 0.02 mm)
 FINE_STEP = 0.1  # [mm]
 MAX_CANDIDATES = 3
 MERGE_DISTANCE = 2.5  # [mm] candidates closer than this on the wheel are one basin
@@ -72,10 +72,11 @@ JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
 ROLL_TOL = 1e-8
+POLISH_TOL = 1e-7  # [mm] lateral mismatch (and cross product of unit-ish tangents) of a converged polish
 SEED_ROLL_TOL = 1e-4  # [mm] |δ_R - δ_L| for the seed rows (a roll error of ~1e-7 rad)
 STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
 VERIFY_SKIP = 1.5e-5  # [rad] (0.06 mm - tolerance) / 3000 mm/rad, see _solve
-VERIFY_MARGIN = 0.012  # [mm] above the coarse-grid error h^2 / (8 R) = 0.0096 mm (h = 1 mm, R = 13 mm)
+VERIFY_MARGIN = 0.03  # [mm] above the coarse-grid error h^2 (1/R_w + 1/R_r) / 8 = 0.02 mm (h = 1 mm, R12 on R13)
 LOCAL_ROLL_STEP = 2e-3  # [rad] roll steps below this only re-search near the known candidates (r0 * 1e-4 = 0.05 mm)
 _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
@@ -99,8 +100,9 @@ class _Side:
     u_tab: np.ndarray  # wheel canonical y, dense uniform
     zw_tab: np.ndarray
     sw_tab: np.ndarray  # wheel arc length at u_tab
-    u_coarse: np.ndarray
+    u_coarse: np.ndarray  # wheel points every COARSE_STEP of arc length: lateral position
     zw_coarse: np.ndarray
+    s_coarse: np.ndarray  # ... and their arc length
     yr_tab: np.ndarray  # rail surface, lateral ``sign * y_t`` (towards the field side), increasing
     zr_tab: np.ndarray
     sr_tab: np.ndarray  # rail arc length at yr_tab
@@ -139,13 +141,15 @@ def _cached(key, build):
 def _prepare_side(setup: Setup, side: str) -> _Side:
     sign = 1.0 if side == "right" else -1.0
     wheel, rail = setup.wheel(side), setup.rail(side)
-    u_tab, zw_tab, sw_tab, u_coarse, zw_coarse = _cached(("wheel", wheel.content_key), lambda: _wheel_tables(wheel))
+    u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse = _cached(("wheel", wheel.content_key),
+                                                                   lambda: _wheel_tables(wheel))
     placement, yr, zr, sr = _cached(
         ("rail", rail.content_key, side, setup.inclination.applied_angle, setup.gauge, setup.gauge_depth,
          setup.rail_origin_offset),
         lambda: _rail_tables(setup, side, sign))
     return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
-                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, yr, zr, sr, bool(wheel.analytic and rail.analytic),
+                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse, yr, zr, sr,
+                 bool(wheel.analytic and rail.analytic),
                  float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
 
 
@@ -155,9 +159,12 @@ def _wheel_tables(wheel):
     u_tab = lo + _WHEEL_TABLE * np.arange(n)
     sw_tab = wheel.s_at(u_tab)
     _, zw_tab = wheel.curve(sw_tab)
-    step = max(1, int(round(COARSE_STEP / _WHEEL_TABLE)))
-    u_coarse, zw_coarse = u_tab[::step], zw_tab[::step]
-    return u_tab, zw_tab, sw_tab, u_coarse, zw_coarse
+    # coarse points equally spaced in arc length, not laterally: on a 70° flank a lateral
+    # step of 1 mm is 2.9 mm of curve, and the sampled gap could miss a minimum by 0.2 mm
+    n_c = int(math.floor((sw_tab[-1] - sw_tab[0]) / COARSE_STEP)) + 1
+    s_coarse = sw_tab[0] + COARSE_STEP * np.arange(n_c)
+    u_coarse, zw_coarse = wheel.curve(s_coarse)
+    return u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse
 
 
 def _rail_tables(setup: Setup, side: str, sign: float):
@@ -181,6 +188,11 @@ def _rail_tables(setup: Setup, side: str, sign: float):
 
 
 # ---------------------------------------------------------------------- one side, many shifts
+def _clip(a, lo, hi):
+    """``np.clip`` without its dispatch overhead (it is called thousands of times per table)."""
+    return np.minimum(np.maximum(a, lo), hi)
+
+
 def _gap(sd: _Side, u, zw, y, c, s):
     """Vertical gap at wheel points ``u`` (canonical, with radial offsets ``zw``) [mm].
 
@@ -192,7 +204,7 @@ def _gap(sd: _Side, u, zw, y, c, s):
     x = (sd.sign * (y + Y * c - Z * s) - sd.yr_tab[0]) * (1.0 / _DENSE)
     i = np.floor(x)
     out = (i < 0) | (i > sd.yr_tab.size - 2)
-    i = np.clip(i, 0, sd.yr_tab.size - 2).astype(np.intp)
+    i = _clip(i, 0, sd.yr_tab.size - 2).astype(np.intp)
     gap = sd.zr_tab[i] + (x - i) * sd.dzr_tab[i] - (Y * s + Z * c)
     gap[out] = np.inf
     return gap
@@ -249,7 +261,7 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     idx[rows[sel], rank[sel]] = cols[sel]
     keep[rows[sel], rank[sel]] = True
     # merge candidates in the same basin (closer than MERGE_DISTANCE to a better one)
-    upos = sd.u_coarse[sl][idx]
+    upos = sd.s_coarse[sl][idx]
     for j in range(1, k):
         if not keep[:, j].any():
             break
@@ -265,24 +277,26 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     return idx + sl.start, keep
 
 
-def _fine(sd: _Side, uc, y, c, s):
-    """Fine grid around candidates at coarse points ``uc`` plus a parabola: wheel canonical ``u``.
+def _fine(sd: _Side, sc, y, c, s):
+    """Fine grid (in arc length) around candidates at coarse arc lengths ``sc`` plus a
+    parabola: the wheel arc length of each candidate.
 
     All arguments are 1-D of equal length (one entry per candidate).
     """
     w = int(round(COARSE_STEP / FINE_STEP))
     off = FINE_STEP * np.arange(-w, w + 1)
-    u = np.clip(uc[:, None] + off, sd.u_tab[0], sd.u_tab[-1])
-    zw = np.interp(u, sd.u_tab, sd.zw_tab)
+    sw = _clip(sc[:, None] + off, sd.sw_tab[0], sd.sw_tab[-1])
+    u = np.interp(sw, sd.sw_tab, sd.u_tab)
+    zw = np.interp(sw, sd.sw_tab, sd.zw_tab)
     g = _gap(sd, u, zw, y[:, None], c[:, None], s[:, None])
-    j = np.clip(np.argmin(g, axis=1), 1, off.size - 2)
+    j = _clip(np.argmin(g, axis=1), 1, off.size - 2)
     r = np.arange(u.shape[0])
     g0, g1, g2 = g[r, j - 1], g[r, j], g[r, j + 1]
     with np.errstate(invalid="ignore", divide="ignore"):
         den = g0 - 2 * g1 + g2
         t = np.where(np.isfinite(den) & (den > 0), 0.5 * (g0 - g2) / den, 0.0)
-    t = np.clip(t, -1.0, 1.0)
-    return np.clip(u[r, j] + t * FINE_STEP, sd.u_tab[0], sd.u_tab[-1])
+    t = _clip(t, -1.0, 1.0)
+    return _clip(sw[r, j] + t * FINE_STEP, sd.sw_tab[0], sd.sw_tab[-1])
 
 
 def _wheel_jet(sd: _Side, sw, y, c, s):
@@ -301,10 +315,10 @@ def _rail_jet(sd: _Side, sr):
     return pl.to_track(yr, zr, g), pl.direction_to_track(y1, z1, g), pl.direction_to_track(y2, z2, g)
 
 
-def _start(sd: _Side, u, y, c, s):
-    """Arc lengths on wheel and rail to start the polish from wheel canonical ``u``."""
-    sw = np.interp(u, sd.u_tab, sd.sw_tab)
-    zw = np.interp(u, sd.u_tab, sd.zw_tab)
+def _start(sd: _Side, sw, y, c, s):
+    """Arc lengths on wheel and rail to start the polish from the wheel arc length ``sw``."""
+    u = np.interp(sw, sd.sw_tab, sd.u_tab)
+    zw = np.interp(sw, sd.sw_tab, sd.zw_tab)
     Y, Z = sd.sign * (sd.e + u), sd.r0 + zw
     sr = np.interp(sd.sign * (y + Y * c - Z * s), sd.yr_tab, sd.sr_tab)
     return sw, sr
@@ -332,8 +346,8 @@ def _polish(sd: _Side, sw, sr, y, c, s, iterations):
             dsw = (f1 * j22 - f2 * j12) / det
             dsr = (j11 * f2 - j21 * f1) / det
         ok = np.isfinite(dsw) & np.isfinite(dsr) & (np.abs(dsw) < 2 * COARSE_STEP)
-        sw = np.where(ok, np.clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
-        sr = np.where(ok, np.clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
+        sw = np.where(ok, _clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
+        sr = np.where(ok, _clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
     # fall back to the grid estimate where Newton wandered off (more than a coarse cell away)
     bad = np.abs(sw - sw0) > 2 * COARSE_STEP
     if bad.any():
@@ -341,8 +355,14 @@ def _polish(sd: _Side, sw, sr, y, c, s, iterations):
         wy = _wheel_jet(sd, sw, y, c, s)[0][0]
         sr = np.where(bad, np.interp(sd.sign * wy, sd.yr_tab, sd.sr_tab), sr)
     (wy, wz), (ty_w, tz_w), _ = _wheel_jet(sd, sw, y, c, s)
-    (ry, rz), _, _ = _rail_jet(sd, sr)
-    return sw, sr, rz - wz, (wy, wz, ty_w, tz_w)
+    (ry, rz), (ty_r, tz_r), _ = _rail_jet(sd, sr)
+    # a gap is only meaningful between points above each other: where Newton has not
+    # converged, take the rail point below the wheel point (table) and say so
+    converged = (np.abs(wy - ry) < POLISH_TOL) & (np.abs(ty_w * tz_r - tz_w * ty_r) < POLISH_TOL) & ~bad
+    if not converged.all():
+        sr = np.where(converged, sr, np.interp(sd.sign * wy, sd.yr_tab, sd.sr_tab))
+        (ry, rz), _, _ = _rail_jet(sd, sr)
+    return sw, sr, rz - wz, (wy, wz, ty_w, tz_w), converged
 
 
 @dataclass
@@ -370,12 +390,11 @@ LOCAL_COARSE = 2  # coarse points either side of a known candidate searched agai
 
 
 def _local_coarse(sd: _Side, sw, y, c, s) -> np.ndarray:
-    """Coarse local minimum of the gap near wheel arc lengths ``sw``: wheel canonical ``u``."""
-    u_prev = np.interp(sw, sd.sw_tab, sd.u_tab)
-    i0 = np.rint((u_prev - sd.u_coarse[0]) / (sd.u_coarse[1] - sd.u_coarse[0])).astype(np.intp)
-    idx = np.clip(i0[:, None] + np.arange(-LOCAL_COARSE, LOCAL_COARSE + 1), 0, sd.u_coarse.size - 1)
+    """Coarse local minimum of the gap near wheel arc lengths ``sw``: its coarse arc length."""
+    i0 = np.rint((sw - sd.s_coarse[0]) / COARSE_STEP).astype(np.intp)
+    idx = _clip(i0[:, None] + np.arange(-LOCAL_COARSE, LOCAL_COARSE + 1), 0, sd.s_coarse.size - 1)
     g = _gap(sd, sd.u_coarse[idx], sd.zw_coarse[idx], y[:, None], c[:, None], s[:, None])
-    return sd.u_coarse[idx[np.arange(idx.shape[0]), np.argmin(g, axis=1)]]
+    return sd.s_coarse[idx[np.arange(idx.shape[0]), np.argmin(g, axis=1)]]
 
 
 def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) -> _SideState:
@@ -390,7 +409,7 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
     if prev is None:
         idx, keep = _candidates(sd, y, c, s, tolerance)
         rk, ck = np.nonzero(keep)
-        uc = sd.u_coarse[idx[rk, ck]]
+        sc = sd.s_coarse[idx[rk, ck]]
     else:
         keep = prev.keep
         rk, ck = np.nonzero(keep)
@@ -403,11 +422,19 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
         # basins): search again around the candidate, so the point found does not
         # depend on the path of the iteration
         if prev is not None:
-            uc = _local_coarse(sd, prev.sw[rk, ck], y[rk], c[rk], s[rk])
-        u = _fine(sd, uc, y[rk], c[rk], s[rk])
-        sw0, sr0 = _start(sd, u, y[rk], c[rk], s[rk])
+            sc = _local_coarse(sd, prev.sw[rk, ck], y[rk], c[rk], s[rk])
+        swf = _fine(sd, sc, y[rk], c[rk], s[rk])
+        sw0, sr0 = _start(sd, swf, y[rk], c[rk], s[rk])
         iterations = 4
-    swk, srk, gk, (wyk, wzk, tyk, tzk) = _polish(sd, sw0, sr0, y[rk], c[rk], s[rk], iterations)
+    swk, srk, gk, (wyk, wzk, tyk, tzk), conv = _polish(sd, sw0, sr0, y[rk], c[rk], s[rk], iterations)
+    if prev is not None and sd.analytic and not conv.all():
+        # polishing the previous point did not converge: search around it as for measured data
+        m = np.flatnonzero(~conv)
+        sc = _local_coarse(sd, prev.sw[rk[m], ck[m]], y[rk[m]], c[rk[m]], s[rk[m]])
+        swf = _fine(sd, sc, y[rk[m]], c[rk[m]], s[rk[m]])
+        a0, b0 = _start(sd, swf, y[rk[m]], c[rk[m]], s[rk[m]])
+        a, b, g2, (w1, w2, w3, w4), _ = _polish(sd, a0, b0, y[rk[m]], c[rk[m]], s[rk[m]], 4)
+        swk[m], srk[m], gk[m], wyk[m], wzk[m], tyk[m], tzk[m] = a, b, g2, w1, w2, w3, w4
     shape = keep.shape
     sw, sr, gap = np.zeros(shape), np.zeros(shape), np.full(shape, np.inf)
     wy, wz, ty, tz = np.zeros(shape), np.zeros(shape), np.ones(shape), np.zeros(shape)

@@ -273,7 +273,8 @@ class Profile:
 
     @cached_property
     def _pp(self):
-        """Breakpoints and stacked cubic coefficients (4, n-1, 2) of ``(y(s), z(s))``."""
+        """Interior breakpoints and per-piece coefficients ``(n-1, 8)`` of ``(y(s), z(s))``:
+        columns ``c3, c2, c1, c0`` of ``y`` then of ``z`` (one gather per evaluation)."""
         from scipy.interpolate import PPoly
 
         sy, sz, _ = self._splines
@@ -282,20 +283,20 @@ class Profile:
         if not np.array_equal(py.x, pz.x):  # pragma: no cover - both splines share the knots
             raise ProfileError(f"{self.label}: internal spline knots differ")
         x = np.ascontiguousarray(py.x)
-        c = np.ascontiguousarray(np.stack((py.c, pz.c), axis=-1))
-        return x, c
+        c = np.ascontiguousarray(np.concatenate((py.c.T, pz.c.T), axis=1))
+        return x, x[1:-1].copy(), c
 
     def curve_jet(self, s) -> tuple[np.ndarray, ...]:
         """``(y, z, y', z', y'', z'')`` at arc length ``s`` in one pass (fast path for the contact search)."""
-        x, c = self._pp
+        x, inner, c = self._pp
         s = np.asarray(s, dtype=float)
-        i = np.clip(np.searchsorted(x, s, side="right") - 1, 0, x.size - 2)
-        t = (s - x[i])[..., None]
-        c3, c2, c1, c0 = c[0, i], c[1, i], c[2, i], c[3, i]
-        v = ((c3 * t + c2) * t + c1) * t + c0
-        d1 = (3.0 * c3 * t + 2.0 * c2) * t + c1
-        d2 = 6.0 * c3 * t + 2.0 * c2
-        return v[..., 0], v[..., 1], d1[..., 0], d1[..., 1], d2[..., 0], d2[..., 1]
+        i = np.searchsorted(inner, s, side="right")  # piece index 0 ... n-2, ends extrapolated
+        t = s - x[i]
+        k = c[i]
+        y3, y2, y1, y0, z3, z2, z1, z0 = (k[..., j] for j in range(8))
+        return (((y3 * t + y2) * t + y1) * t + y0, ((z3 * t + z2) * t + z1) * t + z0,
+                (3.0 * y3 * t + 2.0 * y2) * t + y1, (3.0 * z3 * t + 2.0 * z2) * t + z1,
+                6.0 * y3 * t + 2.0 * y2, 6.0 * z3 * t + 2.0 * z2)
 
     def resample(self, spacing: float) -> "Profile":
         """Points on the smooth curve at equal arc-length ``spacing`` [mm].
