@@ -951,46 +951,50 @@ def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
     """
     jumps = []
     drg = qr["r"] - ql["r"]
-    for side_name, q, k in (("left", ql, 0), ("right", qr, 1)):
-        u = q["wheel_contact_y"]
-        cells = np.flatnonzero(np.abs(np.diff(u)) > JUMP_DETECT)
-        if cells.size == 0:
-            continue
-        a, b = y[cells].astype(float), y[cells + 1].astype(float)
-        ua, ub = u[cells], u[cells + 1]
-        da, db = drg[cells], drg[cells + 1]
-        pha, phb = phi[cells], phi[cells + 1]
-        frac = np.arange(1, JUMP_SUBDIVISION) / JUMP_SUBDIVISION
-        while a.size and np.max(b - a) > JUMP_RESOLUTION:
-            pts = a[:, None] + (b - a)[:, None] * frac  # (cells, S-1)
-            guess = pha[:, None] + (phb - pha)[:, None] * frac
-            # inside a cell the roll is started between its two (fully solved) ends; the
-            # search for other equilibria is left to the grid rows (it is costly)
-            phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel(), equilibria=False)
-            phm = phm.reshape(pts.shape)
-            um = (qlm if k == 0 else qrm)["wheel_contact_y"].reshape(pts.shape)
-            dm = (qrm["r"] - qlm["r"]).reshape(pts.shape)
-            U = np.column_stack((ua, um, ub))
-            Yg = np.column_stack((a, pts, b))
-            D = np.column_stack((da, dm, db))
-            P = np.column_stack((pha, phm, phb))
-            j = np.argmax(np.abs(np.diff(U, axis=1)), axis=1)
-            r = np.arange(a.size)
-            a, b = Yg[r, j], Yg[r, j + 1]
-            ua, ub = U[r, j], U[r, j + 1]
-            da, db = D[r, j], D[r, j + 1]
-            pha, phb = P[r, j], P[r, j + 1]
-            # a continuous migration spreads over the sub-cells: drop cells whose largest
-            # sub-cell movement is already below JUMP_CONFIRM
-            keep = np.abs(ub - ua) > JUMP_CONFIRM
-            if not keep.all():
-                a, b, ua, ub, da, db, pha, phb = (v[keep] for v in (a, b, ua, ub, da, db, pha, phb))
-            if a.size == 0:
-                break
-        real = np.abs(ub - ua) > JUMP_CONFIRM
-        for i in np.flatnonzero(real):
-            jumps.append(ContactJump(float(0.5 * (a[i] + b[i])), side_name, float(ua[i]), float(ub[i]),
-                                     float(da[i]), float(db[i]), float(b[i] - a[i])))
+    # the suspicious cells of both wheels are refined together (one solve per level)
+    ks, cells = [], []
+    for k, q in enumerate((ql, qr)):
+        c = np.flatnonzero(np.abs(np.diff(q["wheel_contact_y"])) > JUMP_DETECT)
+        ks.append(np.full(c.size, k))
+        cells.append(c)
+    k, cells = np.concatenate(ks), np.concatenate(cells)
+    if cells.size == 0:
+        return ()
+    ugrid = np.stack((ql["wheel_contact_y"], qr["wheel_contact_y"]))
+    a, b = y[cells].astype(float), y[cells + 1].astype(float)
+    ua, ub = ugrid[k, cells], ugrid[k, cells + 1]
+    da, db = drg[cells], drg[cells + 1]
+    pha, phb = phi[cells], phi[cells + 1]
+    frac = np.arange(1, JUMP_SUBDIVISION) / JUMP_SUBDIVISION
+    while a.size and np.max(b - a) > JUMP_RESOLUTION:
+        pts = a[:, None] + (b - a)[:, None] * frac  # (cells, S-1)
+        guess = pha[:, None] + (phb - pha)[:, None] * frac
+        # inside a cell the roll is started between its two (fully solved) ends; the
+        # search for other equilibria is left to the grid rows (it is costly)
+        phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel(), equilibria=False)
+        phm = phm.reshape(pts.shape)
+        um = np.where(k[:, None] == 0, qlm["wheel_contact_y"].reshape(pts.shape),
+                      qrm["wheel_contact_y"].reshape(pts.shape))
+        dm = (qrm["r"] - qlm["r"]).reshape(pts.shape)
+        U = np.column_stack((ua, um, ub))
+        Yg = np.column_stack((a, pts, b))
+        D = np.column_stack((da, dm, db))
+        P = np.column_stack((pha, phm, phb))
+        j = np.argmax(np.abs(np.diff(U, axis=1)), axis=1)
+        r = np.arange(a.size)
+        a, b = Yg[r, j], Yg[r, j + 1]
+        ua, ub = U[r, j], U[r, j + 1]
+        da, db = D[r, j], D[r, j + 1]
+        pha, phb = P[r, j], P[r, j + 1]
+        # a continuous migration spreads over the sub-cells: drop cells whose largest
+        # sub-cell movement is already below JUMP_CONFIRM
+        keep = np.abs(ub - ua) > JUMP_CONFIRM
+        if not keep.all():
+            a, b, ua, ub, da, db, pha, phb, k = (v[keep] for v in (a, b, ua, ub, da, db, pha, phb, k))
+    real = np.abs(ub - ua) > JUMP_CONFIRM
+    for i in np.flatnonzero(real):
+        jumps.append(ContactJump(float(0.5 * (a[i] + b[i])), _SIDES[int(k[i])], float(ua[i]), float(ub[i]),
+                                 float(da[i]), float(db[i]), float(b[i] - a[i])))
     jumps.sort(key=lambda j: j.y)
     return tuple(jumps)
 
