@@ -33,10 +33,8 @@ def run_error(capsys, argv):
 
 
 def _pair_cli_available():
-    try:
-        from wrprofile.io import load_profile  # noqa: F401  (the pair options load profiles through it)
-    except ImportError:
-        pytest.skip("wrprofile.io.load_profile (profile loading for the pair options) is not available yet")
+    """The pair options load profiles through wrprofile.io.load_profile (must import)."""
+    from wrprofile.io import load_profile  # noqa: F401
 
 
 # ----------------------------------------------------------------- hertz

@@ -165,8 +165,6 @@ def test_klingel_non_positive_conicity_is_nan_with_warning():
 
 def test_curving_on_the_contact_table_s1002_60e1():
     """S1002 on 60E1 at 1:40: Δr on the tread reaches the 1000 m requirement before flange contact."""
-    pytest.importorskip("wrprofile.contact")
-    pytest.importorskip("wrprofile.standards")
     from wrprofile.assembly import Setup
     from wrprofile.contact import contact_table
 

@@ -88,14 +88,10 @@ def test_flange_angle_from_table_largest_contact_angle():
 
 def test_flange_angle_from_s1002_profile_is_70_deg():
     """S1002 nominal flank angle 70.0° (methods.md §1.4), through wrprofile.measures."""
-    standards = pytest.importorskip("wrprofile.standards")
-    pytest.importorskip("wrprofile.measures")
+    from wrprofile import standards
     from wrprofile.derailment import flange_angle_from_profile
 
-    try:
-        wheel = standards.standard_profile("S1002")
-    except Exception as exc:  # the standard profile library is built by another module
-        pytest.skip(f"S1002 is not available yet: {exc}")
+    wheel = standards.standard_profile("S1002")
     assert math.degrees(flange_angle_from_profile(wheel)) == pytest.approx(70.0, abs=0.05)
 
 

@@ -355,8 +355,6 @@ def test_along_table_bad_options(kwargs, match):
 
 @pytest.fixture(scope="module")
 def s1002_60e1_table():
-    pytest.importorskip("wrprofile.contact")
-    pytest.importorskip("wrprofile.standards")
     from wrprofile.assembly import Setup
     from wrprofile.contact import contact_table
 

@@ -412,10 +412,9 @@ def test_profiles_3_6_mbench_uic60_fit_against_upright_60e1_finds_1_40(mbench_ui
 
 
 def _package_reader():
-    io = pytest.importorskip("wrprofile.io")
-    if not hasattr(io, "read_profile"):
-        pytest.skip("wrprofile.io.read_profile is not available")
-    return io.read_profile
+    from wrprofile.io import read_profile
+
+    return read_profile
 
 
 def test_profiles_2_4_mbench_s1002_via_the_package_reader(shared_data, mbench_s1002):
