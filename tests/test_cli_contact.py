@@ -110,3 +110,11 @@ def test_doubtful_lateral_reference_is_reported_once(shared_data, tmp_path, caps
     main(["contact", "--wheel", str(f), "--y=-1:1:1"])
     err = capsys.readouterr().err
     assert err.count("lateral reference is probably wrong") == 1
+
+
+def test_conicity_plot_is_written(tmp_path, capsys):
+    out = tmp_path / "c.svg"
+    assert main(["conicity", "--y=-8:8:0.1", "--amplitudes=1:6:0.5", "--plot", str(out)]) == 0
+    assert out.read_text().lstrip().startswith("<?xml")
+    assert main(["conicity", "--plot", str(tmp_path / "c.xyz")]) == 2
+    assert "unknown figure format" in capsys.readouterr().err

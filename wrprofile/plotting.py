@@ -15,6 +15,9 @@ import numpy as np
 
 __all__ = [
     "plot_profile",
+    "plot_delta_r_function",
+    "plot_conicity",
+    "conicity_figure",
     "plot_delta_r",
     "plot_contact_angle",
     "plot_contact_migration",
@@ -46,8 +49,12 @@ def plot_profile(profile, ax=None, **kwargs):
 
 def plot_delta_r(table, ax=None, *, jumps: bool = True, **kwargs):
     """Δr(y) of a contact table with the jumps as vertical steps; returns the artists."""
+    return plot_delta_r_function(table.delta_r_function(), ax, jumps=jumps, **kwargs)
+
+
+def plot_delta_r_function(f, ax=None, *, jumps: bool = True, **kwargs):
+    """Δr(y) of a :class:`~wrprofile.deltar.DeltaRFunction`, jumps as vertical steps."""
     ax = _axes(ax)
-    f = table.delta_r_function()
     x, left, right = f.breakpoints()
     # draw each jump as a step: the vertices in order, left value then right value
     xs = np.repeat(x, 2)
@@ -56,8 +63,8 @@ def plot_delta_r(table, ax=None, *, jumps: bool = True, **kwargs):
     (line,) = ax.plot(xs, vs, **kwargs)
     artists = [line]
     if jumps:
-        for j in table.jumps:
-            artists.append(ax.axvline(j.y, color="0.6", lw=0.8, ls=":", zorder=0))
+        for yj in f.jump_y:
+            artists.append(ax.axvline(yj, color="0.6", lw=0.8, ls=":", zorder=0))
     ax.axhline(0.0, color="0.8", lw=0.6, zorder=0)
     ax.set_xlabel("lateral shift y [mm]")
     ax.set_ylabel("Δr = r_right − r_left [mm]")
@@ -142,4 +149,36 @@ def contact_summary_figure(table, *, title: str | None = None):
                  f"flange-back {d['flange_back_mm']:g} mm")
     if title:
         fig.suptitle(title)
+    return fig
+
+
+def plot_conicity(result, ax=None, **kwargs):
+    """tan γe(ŷ) of a :class:`~wrprofile.conicity.ConicityResult`, the reference amplitude marked."""
+    ax = _axes(ax)
+    kwargs.setdefault("label", f"tan γe ({result.method})")
+    (line,) = ax.plot(result.amplitude, result.tan_gamma_e, **kwargs)
+    artists = [line]
+    ref, val = result.reference_amplitude, result.tan_gamma_e_reference
+    if np.isfinite(ref) and np.isfinite(val):
+        artists.append(ax.plot([ref], [val], "o", color=line.get_color(), ms=5,
+                               label=f"ŷ = {ref:g} mm: {val:.3f}")[0])
+        artists.append(ax.axvline(ref, color="0.7", lw=0.8, ls=":", zorder=0))
+    ax.set_xlabel("amplitude ŷ [mm]")
+    ax.set_ylabel("equivalent conicity tan γe [-]")
+    return artists
+
+
+def conicity_figure(delta_r, result, *, title: str | None = None):
+    """Two panels: Δr(y) with its jumps, and tan γe(ŷ) (EN 15302)."""
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    plot_delta_r_function(delta_r, a1, color="C0")
+    a1.set_title("rolling-radius difference")
+    plot_conicity(result, a2, color="C3")
+    a2.legend(loc="best", fontsize=9)
+    a2.set_title("equivalent conicity function (EN 15302)")
+    for ax in (a1, a2):
+        ax.grid(True, lw=0.3, alpha=0.5)
+    fig.suptitle(title or (result.source or "equivalent conicity"))
     return fig

@@ -99,6 +99,7 @@ def register(sub) -> None:
     g.add_argument("--speed", type=float, metavar="KM/H", help="running speed for the Klingel frequency [km/h]")
     g.add_argument("-o", "--output", metavar="OUT.csv", help="write amplitude_mm,tan_gamma_e as CSV (atomic)")
     g.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    g.add_argument("--plot", metavar="OUT.png", help="save a figure of Δr(y) and tan γe(ŷ) (format from the extension)")
     add_pair_arguments(p)
     p.set_defaults(func=run)
 
@@ -146,6 +147,10 @@ def _validate(args) -> None:
 
 def run(args) -> int:
     _validate(args)
+    if args.plot:
+        from wrprofile.cli._plot import check_plot_target
+
+        check_plot_target(args.plot, 3)
     explicit = args.amplitudes is not None
     amps = parse_range(args.amplitudes, "--amplitudes") if explicit else default_amplitudes()
     if amps[0] <= 0:
@@ -196,10 +201,20 @@ def run(args) -> int:
         lines += [f"{a:.10g},{'' if not np.isfinite(t) else format(t, '.10g')}" for a, t in zip(res.amplitude, res.tan_gamma_e)]
         atomic_write_text(args.output, "\n".join(lines) + "\n")
         s["output"] = args.output
+    if args.plot:
+        from wrprofile.cli._plot import save_figure, use_agg
+
+        use_agg()
+        from wrprofile.plotting import conicity_figure
+
+        save_figure(conicity_figure(f, res), args.plot)
+        s["plot"] = args.plot
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
     _print(s, res)
+    if args.plot:
+        print(f"figure written to {args.plot}")
     return 0
 
 

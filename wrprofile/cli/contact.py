@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from wrprofile.cli._pair import add_pair_arguments, setup_from_args, shifts_from_args
+from wrprofile.cli._plot import check_plot_target, save_figure, use_agg
 
 
 def register(sub) -> None:
@@ -49,27 +50,11 @@ def _nan_none(v: float):
     return None if not math.isfinite(v) else v
 
 
-def _check_plot_target(path, n_shifts: int) -> None:
-    """Refuse a ``--plot`` target matplotlib cannot write, before any computation."""
-    from pathlib import Path
-
-    from matplotlib.figure import Figure
-
-    from wrprofile.errors import SetupError
-
-    fmt = Path(path).suffix.lstrip(".").lower()
-    formats = Figure().canvas.get_supported_filetypes()
-    if fmt not in formats:
-        raise SetupError(f"--plot {path}: unknown figure format {fmt!r}; use one of {', '.join(sorted(formats))}")
-    if n_shifts < 3:
-        raise SetupError(f"--plot needs at least 3 lateral shifts, got {n_shifts} (widen --y)")
-
-
 def run(args) -> int:
     setup = setup_from_args(args)
     y = shifts_from_args(args)
     if args.plot:
-        _check_plot_target(args.plot, y.size)
+        check_plot_target(args.plot, y.size, "lateral shifts (widen --y)")
     from wrprofile.contact import contact_table
 
     table = contact_table(setup, y, roll=not args.no_roll, tolerance=args.tolerance)
@@ -116,20 +101,7 @@ def run(args) -> int:
 
 def _save_plot(table, path) -> None:
     """Render the summary figure and write it atomically (format from the extension)."""
-    import io
-    from pathlib import Path
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from wrprofile._atomic import atomic_write_bytes
+    use_agg()
     from wrprofile.plotting import contact_summary_figure
 
-    fig = contact_summary_figure(table)
-    buf = io.BytesIO()
-    fmt = Path(path).suffix.lstrip(".").lower() or "png"
-    fig.savefig(buf, format=fmt, dpi=110)
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())
+    save_figure(contact_summary_figure(table), path)
