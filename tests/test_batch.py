@@ -29,7 +29,9 @@ QUICK = FleetOptions(shifts=(-8.0, 8.0, 0.2))
 
 
 def test_bad_files_become_error_rows(fleet_dir):
-    rows = analyse_fleet(expand_paths([fleet_dir]), QUICK)
+    # a directory contributes its wheel files (the .BAN rail is left out); named files are all taken
+    assert "avg_HR.BAN" not in {p.name for p in expand_paths([fleet_dir])}
+    rows = analyse_fleet(expand_paths([fleet_dir]) + [fleet_dir / "avg_HR.BAN"], QUICK)
     by = {r["file"].rsplit("/", 1)[-1]: r for r in rows}
     assert set(by) == set(WHEELS) | {"avg_HR.BAN", "empty.csv", "metres.csv"}
     for name in WHEELS:
@@ -72,4 +74,6 @@ def test_cli_fleet_exit_status_and_json(fleet_dir, tmp_path, capsys):
     assert "3 ok, 0 error(s)" in capsys.readouterr().out
     assert main(["fleet", str(fleet_dir), "--y=-8:8:0.2", "--json"]) == 1
     rows = json.loads(capsys.readouterr().out)
-    assert sum(r["status"] == "error" for r in rows) == 3
+    assert sum(r["status"] == "error" for r in rows) == 2  # empty.csv and metres.csv
+    left = [r for r in rows if r["file"].endswith("left-wheel-v1-pre-dry.whl")][0]
+    assert left["side"] == "left"  # the side the MiniProf file declares (Side=L)

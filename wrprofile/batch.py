@@ -59,15 +59,29 @@ class FleetOptions:
     roll: bool = True
 
 
+#: Extensions that are rail files by convention: left out when a whole directory is given.
+RAIL_EXTENSIONS = (".ban", ".prr", ".rail", ".rai", ".mpt")
+
+
 def expand_paths(items) -> list[Path]:
-    """Files from paths, directories (every regular file in them, sorted) and glob patterns."""
+    """Files from paths, directories and glob patterns.
+
+    A directory contributes its wheel-profile files (sorted): extensions the readers know
+    (``wrprofile.io.EXTENSIONS``) except the rail ones (:data:`RAIL_EXTENSIONS`), so that
+    READMEs, licences and rail measurements beside the wheels are not error rows.  Files
+    named explicitly or by a pattern are always taken.
+    """
     import glob
 
+    from wrprofile.io import EXTENSIONS
+
+    wheel_ext = {e for e in EXTENSIONS if e not in RAIL_EXTENSIONS}
     out: list[Path] = []
     for item in items:
         p = Path(item)
         if p.is_dir():
-            out.extend(sorted(q for q in p.iterdir() if q.is_file() and not q.name.startswith(".")))
+            out.extend(sorted(q for q in p.iterdir() if q.is_file() and not q.name.startswith(".")
+                              and q.suffix.lower() in wheel_ext))
         elif any(ch in str(item) for ch in "*?["):
             out.extend(Path(q) for q in sorted(glob.glob(str(item))))
         else:
@@ -112,23 +126,31 @@ def _analyse_into(row: dict, path, options: FleetOptions) -> None:
     from wrprofile.measures import wheel_measures
 
     try:
-        wheel = load_profile(str(path), kind="wheel")
+        wheel = load_profile(str(path), kind="wheel", side=None)  # the side the file declares
         for step in wheel.provenance.steps:  # doubtful conventions go to the notes column
             if step.startswith("warning:"):
                 warnings.warn(step, stacklevel=2)
         row["wheel"], row["side"] = wheel.name, wheel.side
         row["smoothing"] = wheel.smoothing_description
-        m = wheel_measures(wheel)
-        row.update(flange_height_mm=m.flange_height, flange_thickness_mm=m.flange_thickness, qr_mm=m.qr,
-                   max_flange_angle_deg=m.max_flange_angle_deg)
+        try:
+            m = wheel_measures(wheel)
+            row.update(flange_height_mm=m.flange_height, flange_thickness_mm=m.flange_thickness, qr_mm=m.qr,
+                       max_flange_angle_deg=m.max_flange_angle_deg)
+        except WrProfileError as exc:  # e.g. a flangeless test wheel: the contact still works
+            warnings.warn(f"flange measures: {_one_line(exc)}", stacklevel=2)
         rail = load_profile(options.rail, kind="rail")
         setup = Setup.from_profiles(wheel, rail, **options.setup)
         start, stop, step = options.shifts
         n = int(math.floor((stop - start) / step + 1e-9)) + 1
         y = np.round(start + step * np.arange(n), 10)
         table = contact_table(setup, y, roll=options.roll)
-        play = lateral_play(setup)
-        res = conicity_function(table.delta_r_function(), tg_minus_sr=play, r0=setup.r0, e0=setup.e0)
+        try:
+            play = lateral_play(setup)
+        except WrProfileError as exc:
+            play = None
+            warnings.warn(f"TG - SR unknown ({_one_line(exc)}); reference amplitude 3 mm assumed", stacklevel=2)
+        res = conicity_function(table.delta_r_function(), tg_minus_sr=play, r0=setup.r0, e0=setup.e0,
+                                reference_amplitude_mm=None if play is not None else 3.0)
         row.update(
             rail=rail.name, inclination=str(setup.inclination), roll="solved" if options.roll else "none",
             tg_minus_sr_mm=play, reference_amplitude_mm=res.reference_amplitude,

@@ -724,23 +724,12 @@ class ContactTable:
         return DeltaRFunction(self.y, self.delta_r, jy, jb, ja, source=label)
 
     def flange_contact_y(self, side: str = "right", threshold: float = FLANGE_ANGLE_THRESHOLD) -> float:
-        """First shift at which ``side``'s contact angle exceeds ``threshold`` [mm] (NaN if never).
+        """Shift at which ``side``'s wheel comes into flange contact (contact angle above
+        ``threshold``), refined inside the grid cell to the contact jump or the angle
+        crossing [mm] (NaN if never); :func:`wrprofile.curving.flange_contact_start`."""
+        from wrprofile.curving import flange_contact_start
 
-        The shifts are scanned outwards from the centred position in the flanging
-        direction of the wheel: upwards from ``y = 0`` for the right wheel, downwards for
-        the left one (shifts of the other sign only when the table has none of this one).
-        """
-        a = self.side("contact_angle", side)
-        hit = a > threshold
-        if not hit.any():
-            return float("nan")
-        if side == "right":
-            own = hit & (self.y >= 0.0)
-            cand = np.flatnonzero(own if own.any() else hit)
-            return float(self.y[cand[0]])
-        own = hit & (self.y <= 0.0)
-        cand = np.flatnonzero(own if own.any() else hit)
-        return float(self.y[cand[-1]])
+        return flange_contact_start(self, side, threshold)
 
     def to_dataframe(self):
         """The table as a pandas DataFrame with unit-suffixed columns (``delta_r_mm``, ...)."""
@@ -760,6 +749,10 @@ class ContactTable:
         """Write the table as CSV with a ``#`` header (setup, method, jumps), atomically."""
         from wrprofile._atomic import atomic_write_text
 
+        atomic_write_text(path, self.csv_text(header=header))
+
+    def csv_text(self, *, header: dict | None = None) -> str:
+        """The CSV of :meth:`to_csv` as a string."""
         df = self.to_dataframe()
         lines = ["# wrprofile contact table"]
         if self.setup is not None:
@@ -774,8 +767,7 @@ class ContactTable:
             )
         for (k, v) in (header or {}).items():
             lines.append(f"# {k}: {v}")
-        text = "\n".join(lines) + "\n" + df.to_csv(index=False, float_format="%.9g", lineterminator="\n")
-        atomic_write_text(path, text)
+        return "\n".join(lines) + "\n" + df.to_csv(index=False, float_format="%.9g", lineterminator="\n")
 
 
 # ---------------------------------------------------------------------- the procedure

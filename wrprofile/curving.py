@@ -407,11 +407,12 @@ def pure_rolling_shift(
 def flange_contact_start(table, side: OuterRail = "right", threshold: float = DEFAULT_FLANGE_THRESHOLD) -> float:
     """Shift at which flange contact of ``side``'s wheel starts, refined inside the grid cell [mm].
 
-    ``ContactTable.flange_contact_y`` gives the first grid shift at which the contact
-    angle exceeds ``threshold`` (scanning towards that wheel's flange).  The start lies in
-    the grid cell before it: at the contact jump in that cell if there is one (the contact
-    jumps onto the flange root), otherwise where the linearly interpolated contact angle
-    crosses ``threshold``.
+    The first grid shift at which the contact angle exceeds ``threshold``, scanning from
+    the centred position towards that wheel's flange (``y >= 0`` for the right wheel,
+    ``y <= 0`` for the left one, other shifts only if there is none), is refined inside the
+    grid cell before it: to the contact jump in that cell if there is one (the contact
+    jumps onto the flange root), otherwise to where the linearly interpolated contact angle
+    crosses ``threshold``.  ``ContactTable.flange_contact_y`` is this function.
 
     Parameters
     ----------
@@ -428,7 +429,9 @@ def flange_contact_start(table, side: OuterRail = "right", threshold: float = DE
     _check_outer(side)
     y = np.asarray(table.y, dtype=float)
     angle = np.asarray(getattr(table, f"contact_angle_{side}"), dtype=float)
-    hit = np.flatnonzero(angle > threshold)
+    over = angle > threshold
+    own = over & ((y >= 0.0) if side == "right" else (y <= 0.0))
+    hit = np.flatnonzero(own if own.any() else over)
     if hit.size == 0:
         return math.nan
     if side == "right":

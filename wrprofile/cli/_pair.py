@@ -20,7 +20,7 @@ __all__ = ["add_pair_arguments", "setup_from_args", "shifts_from_args", "table_f
            "load_pair_profile"]
 
 
-def parse_range(text: str, name: str = "range") -> np.ndarray:
+def parse_range(text: str, name: str = "range", example: str = "-10:10:0.1") -> np.ndarray:
     """``"START:STOP:STEP"`` -> the values from START to STOP inclusive in steps of STEP.
 
     Raises ``SetupError`` for anything else (with the expected form).
@@ -31,7 +31,7 @@ def parse_range(text: str, name: str = "range") -> np.ndarray:
             raise ValueError
         start, stop, step = (float(p) for p in parts)
     except ValueError:
-        raise SetupError(f"{name} {text!r} does not parse: use START:STOP:STEP, e.g. -10:10:0.1") from None
+        raise SetupError(f"{name} {text!r} does not parse: use START:STOP:STEP, e.g. {example}") from None
     if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
         raise SetupError(f"{name} {text!r}: need STEP > 0 and STOP >= START")
     n = int(math.floor((stop - start) / step + 1e-9)) + 1

@@ -152,7 +152,7 @@ def run(args) -> int:
 
         check_plot_target(args.plot, 3)
     explicit = args.amplitudes is not None
-    amps = parse_range(args.amplitudes, "--amplitudes") if explicit else default_amplitudes()
+    amps = parse_range(args.amplitudes, "--amplitudes", "0.5:8:0.1") if explicit else default_amplitudes()
     if amps[0] <= 0:
         raise ConicityError(f"--amplitudes {args.amplitudes!r}: amplitudes must be positive [mm]")
     r0 = args.r0 if args.r0 is not None else 460.0

@@ -19,7 +19,7 @@ def register(sub) -> None:
                     "S1002 on 60E1 at 1:40, gauge 1435, flange-back 1360, r0 460, with roll.",
     )
     add_pair_arguments(p)
-    p.add_argument("-o", "--output", metavar="OUT.csv", help="write the full table as CSV (atomic)")
+    p.add_argument("-o", "--output", metavar="OUT.csv", help="write the full table as CSV (atomic); '-' for stdout")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--plot", metavar="OUT.png", help="save a figure: Δr, contact angles, contact-point migration")
     p.set_defaults(func=run)
@@ -58,6 +58,11 @@ def run(args) -> int:
     from wrprofile.contact import contact_table
 
     table = contact_table(setup, y, roll=not args.no_roll, tolerance=args.tolerance)
+    if args.output == "-":  # the table itself on stdout, nothing else
+        import sys
+
+        sys.stdout.write(table.csv_text())
+        return 0
     if args.output:
         table.to_csv(args.output)
     s = summary(table)

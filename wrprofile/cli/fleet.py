@@ -67,12 +67,13 @@ def run(args) -> int:
     else:
         print(f"{'file':<40} {'status':<6} {'Sh':>6} {'Sd':>6} {'qR':>6} {'tanγe':>7} {'ŷ_ref':>5} {'jumps':>5}  note")
         for r in rows:
-            name = str(r["file"])[-40:]
+            name = str(r["file"])
+            name = name if len(name) <= 40 else "…" + name[-39:]
             if r["status"] == "ok":
-                te = r["tan_gamma_e_reference"]
-                print(f"{name:<40} {'ok':<6} {r['flange_height_mm']:6.2f} {r['flange_thickness_mm']:6.2f} "
-                      f"{r['qr_mm']:6.2f} {te if te is not None else float('nan'):7.4f} "
-                      f"{r['reference_amplitude_mm']:5.1f} {r['n_jumps']:5d}")
+                f = lambda v, w, d: f"{v:{w}.{d}f}" if v is not None else f"{'n/a':>{w}}"  # noqa: E731
+                print(f"{name:<40} {'ok':<6} {f(r['flange_height_mm'], 6, 2)} {f(r['flange_thickness_mm'], 6, 2)} "
+                      f"{f(r['qr_mm'], 6, 2)} {f(r['tan_gamma_e_reference'], 7, 4)} "
+                      f"{r['reference_amplitude_mm']:5.1f} {r['n_jumps']:5d}  {r['notes'] or ''}"[:400])
             else:
                 print(f"{name:<40} {'ERROR':<6} {'':>6} {'':>6} {'':>6} {'':>7} {'':>5} {'':>5}  "
                       f"{r['error_type']}: {r['error']}")

@@ -173,5 +173,13 @@ def run(args) -> int:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         for k, v in data.items():
-            print(f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}")
+            if isinstance(v, bool):
+                v = "yes" if v else "no"
+            elif isinstance(v, float):
+                v = f"{v:.6g}"
+            elif v is None:
+                v = "n/a (no time axis)" if k.endswith("_s") else "n/a"
+            elif isinstance(v, dict):
+                v = ", ".join(f"{a} = {b}" for a, b in v.items())
+            print(f"{k}: {v}")
     return 1 if (args.strict and not res.passed) else 0
