@@ -118,3 +118,22 @@ def test_conicity_plot_is_written(tmp_path, capsys):
     assert out.read_text().lstrip().startswith("<?xml")
     assert main(["conicity", "--plot", str(tmp_path / "c.xyz")]) == 2
     assert "unknown figure format" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args", [["contact", "--y=0:1:1", "-o", "{f}/x.csv"],
+                                  ["fleet", "S1002", "-o", "{f}/x.csv"]])
+def test_unwritable_output_is_one_line_exit_2(tmp_path, capsys, args):
+    f = tmp_path / "a-file"
+    f.write_text("x")
+    assert main([a.format(f=f) for a in args]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_shift_grid_is_validated():
+    from wrprofile.contact import shift_grid
+    from wrprofile.errors import ContactError
+
+    assert shift_grid(-1.0, 1.0, 0.5).tolist() == [-1.0, -0.5, 0.0, 0.5, 1.0]
+    with pytest.raises(ContactError):
+        shift_grid(0.0, 1.0, 0.0)

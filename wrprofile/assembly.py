@@ -28,7 +28,6 @@ import math
 import re
 from dataclasses import dataclass, field, replace
 
-import numpy as np
 
 from wrprofile.errors import ProfileError, ProfileKindError, SetupError
 from wrprofile.profile import Profile
@@ -252,14 +251,23 @@ class Setup:
         """Mean nominal rolling radius [mm]."""
         return 0.5 * (self.r0_left + self.r0_right)
 
+    @staticmethod
+    def _side(side: str) -> str:
+        if side not in ("left", "right"):
+            raise SetupError(f"side must be 'left' or 'right', got {side!r}")
+        return side
+
     def wheel(self, side: str) -> Profile:
-        return self.wheel_right if side == "right" else self.wheel_left
+        """The wheel profile of ``side`` ("left" or "right")."""
+        return self.wheel_right if self._side(side) == "right" else self.wheel_left
 
     def rail(self, side: str) -> Profile:
-        return self.rail_right if side == "right" else self.rail_left
+        """The rail profile of ``side`` ("left" or "right")."""
+        return self.rail_right if self._side(side) == "right" else self.rail_left
 
     def r0_of(self, side: str) -> float:
-        return self.r0_right if side == "right" else self.r0_left
+        """Nominal rolling radius of ``side``'s wheel [mm]."""
+        return self.r0_right if self._side(side) == "right" else self.r0_left
 
     def describe(self) -> dict:
         """The setup as plain values (for JSON summaries and file headers)."""
@@ -327,13 +335,6 @@ class RailPlacement:
         """A direction (tangent) vector, canonical -> track frame."""
         c, s = math.cos(self.angle), math.sin(self.angle)
         return sign * (dy * c + dz * s), -dy * s + dz * c
-
-    def from_track(self, y_t, sign: float, z_t):
-        """Track frame -> canonical rail coordinates ``(y, z)`` [mm]."""
-        c, s = math.cos(self.angle), math.sin(self.angle)
-        yp = sign * y_t - self.offset
-        zp = z_t - self.dz
-        return yp * c - zp * s, yp * s + zp * c
 
 
 def incline(rail: Profile, inclination: Inclination) -> Profile:

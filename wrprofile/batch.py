@@ -121,7 +121,7 @@ def _analyse_into(row: dict, path, options: FleetOptions) -> None:
 
     from wrprofile.assembly import Setup, lateral_play
     from wrprofile.conicity import conicity_function
-    from wrprofile.contact import contact_table
+    from wrprofile.contact import contact_table, shift_grid
     from wrprofile.io import load_profile
     from wrprofile.measures import wheel_measures
 
@@ -140,17 +140,15 @@ def _analyse_into(row: dict, path, options: FleetOptions) -> None:
             warnings.warn(f"flange measures: {_one_line(exc)}", stacklevel=2)
         rail = load_profile(options.rail, kind="rail")
         setup = Setup.from_profiles(wheel, rail, **options.setup)
-        start, stop, step = options.shifts
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
-        y = np.round(start + step * np.arange(n), 10)
+        y = shift_grid(*options.shifts)
         table = contact_table(setup, y, roll=options.roll)
+        dr = table.delta_r_function()
         try:
             play = lateral_play(setup)
         except WrProfileError as exc:
             play = None
-            warnings.warn(f"TG - SR unknown ({_one_line(exc)}); reference amplitude 3 mm assumed", stacklevel=2)
-        res = conicity_function(table.delta_r_function(), tg_minus_sr=play, r0=setup.r0, e0=setup.e0,
-                                reference_amplitude_mm=None if play is not None else 3.0)
+            warnings.warn(f"TG - SR unknown ({_one_line(exc)})", stacklevel=2)
+        res = conicity_function(dr, tg_minus_sr=play, r0=setup.r0, e0=setup.e0)
         row.update(
             rail=rail.name, inclination=str(setup.inclination), roll="solved" if options.roll else "none",
             tg_minus_sr_mm=play, reference_amplitude_mm=res.reference_amplitude,
@@ -161,7 +159,7 @@ def _analyse_into(row: dict, path, options: FleetOptions) -> None:
             jump_y_mm=" ".join(f"{j.y:+.4f}" for j in table.jumps),
             flange_contact_y_mm=_num(table.flange_contact_y("right")),
             max_contact_angle_deg=float(np.degrees(np.nanmax(table.contact_angle_right))),
-            delta_r_at_3mm_mm=_num(table.delta_r_function()(3.0)) if y[0] <= 3.0 <= y[-1] else None,
+            delta_r_at_3mm_mm=_num(dr(3.0)) if y[0] <= 3.0 <= y[-1] else None,
         )
         row["status"] = "ok"
     except (WrProfileError, OSError, UnicodeError) as exc:

@@ -9,7 +9,8 @@ side is ``g(s) = z_r(s) - z_w(s)`` (``z`` down), and the contact conditions are
 wheelset centre) is the root of ``f(φ) = δ_right(φ) - δ_left(φ)``, where ``δ`` is the
 minimum gap with the wheelset centre at ``z = 0``; the vertical position then closes
 both gaps.  ``f`` is continuous (a minimum of continuous functions) and decreasing
-(≈ ``-2 e0``); it is solved by a safeguarded Newton iteration (bisection fallback inside
+(≈ ``-2 e0``) except on flanks steeper than about 72°, where several roots exist and the
+lowest wheelset is taken (:func:`_lowest_equilibrium`); it is solved by a safeguarded Newton iteration (bisection fallback inside
 a bracket) whose derivative comes from the envelope theorem,
 ``dδ/dφ = -tanθ (z_t - z_c) - (y_t - y)`` at the contact point (``θ`` the tangent
 slope, ``(y, z_c)`` the wheelset centre).
@@ -50,6 +51,7 @@ __all__ = [
     "ContactTable",
     "ContactJump",
     "DEFAULT_SHIFTS",
+    "shift_grid",
     "DEFAULT_TOLERANCE",
     "FLANGE_ANGLE_THRESHOLD",
 ]
@@ -71,7 +73,7 @@ JUMP_DETECT = 1.0  # [mm] primary wheel contact moving more than this between sh
 JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION cell
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_SUBDIVISION = 10
-ROLL_TOL = 1e-8
+ROLL_TOL = 1e-8  # [mm] |δ_R - δ_L| at convergence (a roll error of ~7e-12 rad)
 POLISH_TOL = 1e-7  # [mm] lateral mismatch (and cross product of unit-ish tangents) of a converged polish
 SEED_ROLL_TOL = 1e-4  # [mm] |δ_R - δ_L| for the seed rows (a roll error of ~1e-7 rad)
 STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
@@ -81,7 +83,6 @@ LOCAL_ROLL_STEP = 2e-3  # [rad] roll steps below this only re-search near the kn
 _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
 _SIDES = ("left", "right")
-_DEBUG = False
 _SEED_STRIDE = 20
 
 
@@ -456,7 +457,8 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
            roll_tol: float = None, verify: bool = True):
     """Both sides for shifts ``y``: roll angle and side states.
 
-    Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ``) inside the bracket
+    Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ`` except on steep
+    flanks, see :func:`_lowest_equilibrium`) inside the bracket
     [-0.1, 0.1] rad.  A Newton step that leaves the bracket, or does not halve ``|f|``
     (a kink of ``f`` where one wheel has two contact points), is replaced by the
     Illinois variant of regula falsi on the bracket.  Rows whose roll changes by less
@@ -517,8 +519,6 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
             new = 0.5 * (la + ha)
         f_prev[active] = np.abs(f)
         done |= (np.abs(new - pa) < 1e-15) | (ha - la < 1e-14)
-        if _DEBUG:  # pragma: no cover
-            print("it", it, active.size, int(done.sum()), int((~use_newton).sum()), float(np.max(np.abs(f))))
         if np.all(done):
             break
         move = ~done
@@ -861,7 +861,7 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     solved again inside that bracket.  Without steep flanks nothing is scanned.
     """
     L, R = sides
-    suspect = np.arange(y.size)
+    suspect = np.arange(y.size)  # every shift (rows are scanned together)
     P = phi[suspect, None] + ROLL_SCAN[None, :]
     Y = np.repeat(y[suspect], ROLL_SCAN.size)
     dl = _coarse_delta(L, Y, P.ravel()).reshape(P.shape)
@@ -989,6 +989,21 @@ def _find_jumps(sides, y, phi, ql, qr, roll, tolerance):
                                  float(da[i]), float(db[i]), float(b[i] - a[i])))
     jumps.sort(key=lambda j: j.y)
     return tuple(jumps)
+
+
+def shift_grid(start: float, stop: float, step: float) -> np.ndarray:
+    """Lateral shifts from ``start`` to ``stop`` inclusive in steps of ``step`` [mm].
+
+    Raises ``ContactError`` for a non-positive step, ``stop < start`` or more than
+    1,000,000 shifts.
+    """
+    vals = (start, stop, step)
+    if not all(math.isfinite(v) for v in vals) or step <= 0 or stop < start:
+        raise ContactError(f"shift grid {start:g}:{stop:g}:{step:g}: need a positive step and stop >= start [mm]")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 1_000_000:
+        raise ContactError(f"shift grid {start:g}:{stop:g}:{step:g} asks for {n} shifts; at most 1,000,000")
+    return np.round(start + step * np.arange(n), 10)
 
 
 def _has_contact(sd: _Side, y) -> bool:

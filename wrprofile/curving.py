@@ -444,7 +444,9 @@ def flange_contact_start(table, side: OuterRail = "right", threshold: float = DE
         if i == y.size - 1:
             return float(y[-1])
         lo, hi, a_lo, a_hi = y[i], y[i + 1], angle[i], angle[i + 1]
-    jumps = [float(j.y) for j in getattr(table, "jumps", ()) if lo < float(j.y) < hi]
+    # the jump of this wheel in the cell (with roll the other wheel may list one there too)
+    jumps = [float(j.y) for j in getattr(table, "jumps", ())
+             if lo < float(j.y) < hi and getattr(j, "side", side) == side]
     if jumps:
         return jumps[0] if side == "right" else jumps[-1]
     if side == "right":

@@ -25,7 +25,8 @@ fold-backs (a flange back that overhangs) are allowed.  Its two coordinate funct
   profiles, with the smoothing strength chosen automatically by the **discrepancy
   principle** for ``y(s)`` and ``z(s)`` independently: the rms distance between the
   points and the curve equals the measurement noise estimated robustly from the points
-  themselves (:func:`noise_level`); clean data (noise below 1e-5 mm) are interpolated.
+  themselves (:func:`noise_level`); clean data (noise below ``EXACT_NOISE`` = 1e-9 mm) are
+  interpolated.
   Generalised cross-validation (``smoothing="gcv"``) and a fixed ``lam`` are options.
   The residual is reported (``smoothing_description``).
 

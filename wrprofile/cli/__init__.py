@@ -58,11 +58,12 @@ def main(argv: list[str] | None = None) -> int:
     except WrProfileError as exc:
         print(f"wrprofile: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        print(f"wrprofile: error: {exc.strerror}: {exc.filename}", file=sys.stderr)
-        return EXIT_USAGE
     except BrokenPipeError:
         return EXIT_OK
+    except OSError as exc:  # missing, unreadable or unwritable files, full disk, ...
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"wrprofile: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_USAGE
     finally:
         warnings.formatwarning = old
 

@@ -49,7 +49,7 @@ def add_pair_arguments(parser: argparse.ArgumentParser, *, shifts: bool = True) 
     g.add_argument("--rail", metavar="R", help="rail profile for both sides: file or standard name (default 60E1)")
     g.add_argument("--rail-left", metavar="R", help="left rail profile")
     g.add_argument("--rail-right", metavar="R", help="right rail profile")
-    g.add_argument("--inclination", default="1:40",
+    g.add_argument("--inclination", default=None,
                    help="rail inclination: 1:40 (default), 1:20, none, an angle such as 1.432deg or 0.025rad")
     g.add_argument("--rail-inclined", action="store_true",
                    help="the rail data is already in the inclined position: no rotation")
@@ -103,12 +103,7 @@ def setup_from_args(args) -> Setup:
     wr = args.wheel_right or args.wheel or "S1002"
     rl = args.rail_left or args.rail or "60E1"
     rr = args.rail_right or args.rail or "60E1"
-    inclination = parse_inclination(args.inclination)
-    if args.rail_inclined:
-        if args.inclination not in ("1:40", "inclined"):
-            raise SetupError(f"--rail-inclined (rail data already inclined, no rotation) contradicts --inclination "
-                             f"{args.inclination}: give one of them")
-        inclination = Inclination(0.0, already_inclined=True, label="inclined")
+    inclination = inclination_from_args(args)
     r0 = args.r0 if args.r0 is not None else DEFAULTS["r0"]
     profiles = dict(
         wheel_left=load_pair_profile(wl, "wheel", "left"),
@@ -129,6 +124,16 @@ def setup_from_args(args) -> Setup:
         r0_right=args.r0_right if args.r0_right is not None else r0,
         rail_origin_offset=args.rail_origin_offset,
     )
+
+
+def inclination_from_args(args) -> Inclination:
+    """``--inclination`` (default 1:40) or ``--rail-inclined``; both together are a contradiction."""
+    if args.rail_inclined:
+        if args.inclination not in (None, "inclined"):
+            raise SetupError(f"--rail-inclined (rail data already inclined, no rotation) contradicts --inclination "
+                             f"{args.inclination}: give one of them")
+        return Inclination(0.0, already_inclined=True, label="inclined")
+    return parse_inclination(args.inclination if args.inclination is not None else "1:40")
 
 
 def shifts_from_args(args) -> np.ndarray:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 import sys
 
-from wrprofile.assembly import DEFAULTS, Inclination, parse_inclination
-from wrprofile.cli._pair import parse_range
+from wrprofile.assembly import DEFAULTS
+from wrprofile.cli._pair import inclination_from_args, parse_range
 
 
 def register(sub) -> None:
@@ -21,7 +21,7 @@ def register(sub) -> None:
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="wheel profile files, directories or glob patterns")
     p.add_argument("--rail", default="60E1", help="rail profile for both sides: file or standard name (default 60E1)")
-    p.add_argument("--inclination", default="1:40", help="rail inclination (default 1:40)")
+    p.add_argument("--inclination", default=None, help="rail inclination (default 1:40)")
     p.add_argument("--rail-inclined", action="store_true", help="the rail data is already inclined")
     p.add_argument("--gauge", type=float, default=DEFAULTS["gauge"], help="track gauge [mm] (default 1435)")
     p.add_argument("--gauge-depth", type=float, default=DEFAULTS["gauge_depth"], help="gauge depth [mm] (default 14)")
@@ -41,14 +41,18 @@ def run(args) -> int:
     from wrprofile.batch import FleetOptions, analyse_fleet, expand_paths, write_rows
 
     y = parse_range(args.y, "--y")
-    incl = parse_inclination(args.inclination)
-    if args.rail_inclined:
-        incl = Inclination(0.0, already_inclined=True, label="inclined")
+    incl = inclination_from_args(args)
     setup = {"inclination": incl, "gauge": args.gauge, "gauge_depth": args.gauge_depth,
              "flange_back": args.flange_back, "r0_left": args.r0, "r0_right": args.r0}
     step = float(y[1] - y[0]) if y.size > 1 else 1.0
     options = FleetOptions(rail=args.rail, setup=setup, shifts=(float(y[0]), float(y[-1]), step),
                            roll=not args.no_roll)
+    if args.output:  # before hours of work: the table must have somewhere to go
+        from pathlib import Path
+
+        out = Path(args.output)
+        if out.is_dir() or not (out.parent if str(out.parent) else Path(".")).is_dir():
+            raise NotADirectoryError(20, "cannot write the table there", str(out))
     paths = expand_paths(args.files)
     bar = None
     if args.progress:
