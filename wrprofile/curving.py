@@ -37,6 +37,7 @@ from typing import Literal
 
 import numpy as np
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, OutsideValidityWarning, SetupError
 
@@ -70,7 +71,7 @@ OUTER_RAILS: tuple[str, ...] = ("right", "left")
 #: but where flange contact starts is not known.
 CURVING_STATUSES: tuple[str, ...] = ("tread", "flange", "not_reached", "unknown")
 #: Contact angle above which flange contact starts (``methods.md`` §4 default) [rad].
-DEFAULT_FLANGE_THRESHOLD = math.radians(45.0)
+DEFAULT_FLANGE_THRESHOLD = FLANGE_ANGLE_THRESHOLD  # 45°, one definition (wrprofile.contact)
 #: 1 km/h in mm/s.
 MM_PER_S_PER_KMH = 1e6 / 3600.0
 

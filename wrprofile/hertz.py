@@ -60,6 +60,7 @@ from typing import Literal
 import numpy as np
 from scipy.special import ellipe, ellipkm1
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.errors import HertzError, OutsideValidityWarning
 
 __all__ = [
@@ -135,7 +136,7 @@ STEEL_YOUNG_MODULUS = 210000.0
 STEEL_POISSON_RATIO = 0.3
 #: Contact angle above which a contact point counts as flange contact (the default of
 #: ``methods.md`` §4 for the start of flange contact) [rad].
-DEFAULT_FLANGE_THRESHOLD = math.radians(45.0)
+DEFAULT_FLANGE_THRESHOLD = FLANGE_ANGLE_THRESHOLD  # 45°, one definition (wrprofile.contact)
 #: Largest relative deviation of the undeformed lateral gap at the patch edges ``s = ±b``
 #: from Hertz's quadratic gap ``B(0) s²`` for which the curvature counts as "roughly
 #: constant" over the patch [-].  The semi-axes scale like ``(A + B)^(-1/3)``, so a gap

@@ -10,6 +10,8 @@ Lengths in mm (``--curve-radius 500000`` is 500 m), unless the option name says 
 
 from __future__ import annotations
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
+
 import json
 import math
 
@@ -36,7 +38,7 @@ def register(sub) -> None:
                         "options it follows from --flange-back and --taping-offset)")
     p.add_argument("--outer-rail", choices=OUTER_RAILS, default="right",
                    help="rail on the outside of the curve (default right: the wheelset moves to y > 0)")
-    p.add_argument("--flange-threshold-deg", type=float, default=45.0, metavar="DEG",
+    p.add_argument("--flange-threshold-deg", type=float, default=math.degrees(FLANGE_ANGLE_THRESHOLD), metavar="DEG",
                    help="contact angle at which flange contact starts [deg] (default 45)")
     add_pair_arguments(p)
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")

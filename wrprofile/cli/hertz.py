@@ -12,6 +12,8 @@ Two modes:
 
 from __future__ import annotations
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
+
 import io
 import json
 import math
@@ -77,7 +79,7 @@ def register(sub) -> None:
     s = p.add_argument_group("along a wheel/rail pair")
     s.add_argument("--wheel-load", type=float, metavar="N", help="vertical wheel load Q of each wheel [N]; N = Q/cos γ")
     s.add_argument("--wheel-load-right", type=float, metavar="N", help="vertical load of the right wheel if different [N]")
-    s.add_argument("--flange-threshold-deg", type=float, default=45.0, metavar="DEG",
+    s.add_argument("--flange-threshold-deg", type=float, default=math.degrees(FLANGE_ANGLE_THRESHOLD), metavar="DEG",
                    help="contact angle above which a point is flagged as flange contact [deg] (default 45)")
     s.add_argument("--curvature-tolerance", type=float, default=0.3,
                    help="admissible relative deviation of the undeformed gap at the patch edges from Hertz's "
