@@ -10,11 +10,10 @@ Lengths in mm (``--curve-radius 500000`` is 500 m), unless the option name says 
 
 from __future__ import annotations
 
-from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
-
 import json
 import math
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.errors import SetupError
 
 

@@ -12,8 +12,6 @@ Two modes:
 
 from __future__ import annotations
 
-from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
-
 import io
 import json
 import math
@@ -21,6 +19,7 @@ import sys
 
 import numpy as np
 
+from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.errors import HertzError
 
 _HAND = ("rx1", "ry1", "normal_force")
