@@ -40,6 +40,7 @@ import numpy as np
 from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, OutsideValidityWarning, SetupError
+from wrprofile._arrays import readonly as _ro
 
 __all__ = [
     "OuterRail",
@@ -258,12 +259,6 @@ def min_radius_pure_rolling(delta_r: DeltaRFunction, r0, e0, flange_contact_y: f
     if d <= 0:
         return math.inf
     return 2.0 * r0 * e0 / d
-
-
-def _ro(a, dtype=float) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True, eq=False)

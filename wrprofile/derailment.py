@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wrprofile.errors import SetupError, SignalError
+from wrprofile._arrays import readonly as _ro
 
 __all__ = [
     "DEFAULT_WINDOW",
@@ -200,12 +201,6 @@ def flange_angle_from_table(table, side: str = "both") -> float:
 
 
 # ----------------------------------------------------------------------------- axle check
-def _ro(a, dtype=float) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 @dataclass(frozen=True, eq=False)
 class AxleCheck:
     """Measured (or simulated) wheel forces of one axle against the Nadal and Weinstock limits.

@@ -62,6 +62,7 @@ from scipy.special import ellipe, ellipkm1
 
 from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.errors import HertzError, OutsideValidityWarning
+from wrprofile._arrays import readonly
 
 __all__ = [
     "HertzMethod",
@@ -505,12 +506,6 @@ def normal_force_from_wheel_load(wheel_load, contact_angle) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- result
-def _ro(a) -> np.ndarray:
-    arr = np.array(a, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 @dataclass(frozen=True, eq=False)
 class HertzResult:
     """Hertz contact of one contact point or of an array of them (all arrays broadcast together).
@@ -564,8 +559,8 @@ class HertzResult:
             "normal_force", "curvature_sum_a", "curvature_sum_b", "hertz_angle", "m", "n", "modulus",
             "a", "b", "area", "mean_pressure", "max_pressure", "tangential_force",
         ):
-            object.__setattr__(self, name, _ro(np.asarray(getattr(self, name), dtype=float)))
-        object.__setattr__(self, "flag", _ro(np.asarray(self.flag, dtype=np.int64)))
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+        object.__setattr__(self, "flag", readonly(self.flag, dtype=np.int64))
 
     @property
     def valid(self) -> np.ndarray:
@@ -814,7 +809,7 @@ class HertzTableResult:
     def __post_init__(self):
         for name in ("y", "contact_angle_left", "contact_angle_right", "secondary_contact_angle_left",
                      "secondary_contact_angle_right", "wheel_load_left", "wheel_load_right"):
-            object.__setattr__(self, name, _ro(np.asarray(getattr(self, name), dtype=float)))
+            object.__setattr__(self, name, readonly(getattr(self, name)))
 
     def point(self, name: str) -> HertzResult:
         """The result of one contact point: ``"left"``, ``"right"``, ``"secondary_left"``, ``"secondary_right"``."""

@@ -45,6 +45,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, make_smoothing_spline
 
 from wrprofile.errors import ProfileError, UnitError
+from wrprofile._arrays import readonly as _frozen
 
 __all__ = [
     "Kind",
@@ -103,12 +104,6 @@ class Provenance:
     def label(self) -> str:
         """Short human label: the file name or the source."""
         return self.file or self.source or "<profile>"
-
-
-def _frozen(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True, eq=False)
