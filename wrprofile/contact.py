@@ -45,6 +45,7 @@ import numpy as np
 from wrprofile.assembly import RailPlacement, Setup, rail_placement
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ContactError, NoContactError, ShiftRangeError
+from wrprofile.profile import longest_increasing_run
 
 __all__ = [
     "contact_table",
@@ -113,15 +114,6 @@ class _Side:
     dzr_tab: np.ndarray  # forward differences of zr_tab
 
 
-def _monotone_run(v: np.ndarray) -> slice:
-    inc = np.diff(v) > 0
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], inc.astype(np.int8), [0]))))
-    starts, stops = edges[::2], edges[1::2]
-    if starts.size == 0:
-        return slice(0, 1)
-    k = int(np.argmax(stops - starts))
-    return slice(starts[k], stops[k] + 1)
-
 
 _TABLE_CACHE: dict = {}
 _TABLE_CACHE_SIZE = 32
@@ -178,7 +170,7 @@ def _rail_tables(setup: Setup, side: str, sign: float):
     # the table is kept in side-local lateral coordinates (sign * y_t, towards the field
     # side), so that mirrored sides run through bitwise mirrored arithmetic
     yt = sign * yt
-    run = _monotone_run(yt)
+    run = longest_increasing_run(yt)
     yt, zt, s = yt[run], zt[run], s[run]
     # uniform lateral grid: the gap evaluation indexes it directly instead of searching
     m = int(math.floor((yt[-1] - yt[0]) / _DENSE)) + 1

@@ -322,13 +322,8 @@ class Profile:
         n = max(int(total / _DENSE_DS) + 1, 2 * self.n_points)
         s = np.linspace(0.0, total, n)
         y, z = self.curve(s)
-        inc = np.diff(y) > 0
-        # longest run of increasing y
-        edges = np.flatnonzero(np.diff(np.concatenate(([0], inc.astype(np.int8), [0]))))
-        starts, stops = edges[::2], edges[1::2]
-        k = int(np.argmax(stops - starts))
-        i0, i1 = starts[k], stops[k] + 1
-        return s[i0:i1], y[i0:i1], z[i0:i1]
+        run = longest_increasing_run(y)
+        return s[run], y[run], z[run]
 
     @property
     def band(self) -> tuple[float, float]:
@@ -484,6 +479,17 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
         _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
     _FIT_CACHE[key] = out
     return out
+
+
+def longest_increasing_run(v: np.ndarray) -> slice:
+    """The longest stretch of ``v`` that increases strictly (the running band of a curve)."""
+    inc = np.diff(v) > 0
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], inc.astype(np.int8), [0]))))
+    starts, stops = edges[::2], edges[1::2]
+    if starts.size == 0:
+        return slice(0, 1)
+    k = int(np.argmax(stops - starts))
+    return slice(int(starts[k]), int(stops[k]) + 1)
 
 
 def noise_level(s: np.ndarray, x: np.ndarray) -> float:
