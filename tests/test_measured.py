@@ -22,7 +22,7 @@ from wrprofile.convention import align_rail
 from wrprofile.errors import ProfileError, ProfileFormatError
 from wrprofile.io import read_profile
 from wrprofile.measures import estimate_rail_cant
-from wrprofile.profile import Profile, normal_noise_level
+from wrprofile.profile import DISCREPANCY_TAU, Profile, normal_noise_level
 from wrprofile.standards import standard_profile
 
 N_POINTS = 800
@@ -62,7 +62,8 @@ def _check_reads_at_the_noise_level(tmp_path, sigma, seeds):
         assert rms == pytest.approx(sigma, rel=0.2), (sigma, seed)
         assert p.noise_mm == pytest.approx(sigma, rel=0.2), (sigma, seed)
         info = p.smoothing_info
-        assert info["method"] == "noise-level" and info["strength"] == pytest.approx(p.n_points * p.noise_mm**2)
+        assert info["method"] == "noise-level"
+        assert info["strength"] == pytest.approx(p.n_points * (DISCREPANCY_TAU * p.noise_mm) ** 2)
         assert any(s.startswith("curve: cubic smoothing spline") for s in p.provenance.steps)
 
 
@@ -171,21 +172,49 @@ def test_conicity_of_noisy_wheels_is_the_noise_free_one(tmp_path, noise_free):
         assert abs(t - ref) <= 0.005, seed
 
 
+@pytest.fixture(scope="module")
+def ten_noisy_copies(tmp_path_factory):
+    """tan γe(3 mm) and jump count of 10 noisy copies (0.01 mm) of S1002 at 800 and 1535 points."""
+    tmp = tmp_path_factory.mktemp("noisy")
+    return {n: [_tan_gamma_e_3mm(read_profile(_noisy_file(tmp, 0.01, seed, n=n))) for seed in range(10)]
+            for n in (N_POINTS, 1535)}
+
+
 @pytest.mark.slow
-def test_conicity_spread_over_ten_seeds(tmp_path, noise_free):
+@pytest.mark.parametrize("n", [N_POINTS, 1535])
+def test_conicity_spread_over_ten_seeds(ten_noisy_copies, noise_free, n):
     ref, _ = noise_free
-    values = [_tan_gamma_e_3mm(read_profile(_noisy_file(tmp_path, 0.01, seed)))[0] for seed in range(10)]
+    values = [t for t, _ in ten_noisy_copies[n]]
+    # measured: spread 0.0041 (800 points) and 0.0046 (1535), largest deviation 0.0028 for both
     assert max(values) - min(values) <= 0.01
-    assert max(abs(v - ref) for v in values) <= 0.005  # measured: spread 0.0092, largest deviation 0.0046
+    assert max(abs(v - ref) for v in values) <= 0.005
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="needs the merge of noise jumps in the contact search (issue 8 item 3, contact.py)",
-                   strict=False)
-def test_no_more_jumps_than_the_noise_free_profile(tmp_path, noise_free):
+@pytest.mark.parametrize("n", [N_POINTS, 1535])
+def test_no_more_jumps_than_the_noise_free_profile(ten_noisy_copies, noise_free, n):
     _, n_ref = noise_free
-    for seed in range(10):
-        assert _tan_gamma_e_3mm(read_profile(_noisy_file(tmp_path, 0.01, seed)))[1] <= n_ref, seed
+    counts = [k for _, k in ten_noisy_copies[n]]
+    assert max(counts) <= n_ref, counts  # measured: 4-6 against 6 (without the merge: 8-14)
+
+
+def test_noise_jumps_are_merged_and_real_ones_kept(tmp_path):
+    """The criterion itself: on a noisy copy the jumps whose gap barrier is within the noise go,
+    the flange jumps (barrier 20-45 µm against 0.5 × 0.01 mm) stay; min_jump_step=0 keeps all."""
+    from wrprofile.contact import JUMP_BARRIER_FACTOR, _noise_barrier
+
+    w = read_profile(_noisy_file(tmp_path, 0.01, 1))
+    setup = Setup.from_profiles(w, standard_profile("60E1"))
+    every = contact_table(setup, SHIFTS, min_jump_step=0)
+    kept = contact_table(setup, SHIFTS)
+    assert len(every.jumps) > len(kept.jumps) >= 4
+    limit = JUMP_BARRIER_FACTOR * w.noise_mm
+    for j in every.jumps:
+        step = abs(j.delta_r_after - j.delta_r_before)
+        noise_made = step <= 10 * w.noise_mm or _noise_barrier(setup, j, every.y, every.roll) <= limit
+        assert (j in kept.jumps) is not noise_made, j
+    flange = [j for j in kept.jumps if abs(j.y) > 4]
+    assert len(flange) == 4 and all(_noise_barrier(setup, j, every.y, every.roll) > 0.015 for j in flange)
 
 
 # ---------------------------------------------------------------------------- cant of a measured rail

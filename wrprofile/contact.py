@@ -1624,23 +1624,99 @@ def _noise_of(profile) -> float:
     return v if math.isfinite(v) and v > 0 else 0.0
 
 
-def _drop_noise_jumps(jumps, sides, min_jump_step) -> tuple:
-    """Jumps that only the measurement noise makes (issue criterion: a Δr step of at most
-    ``min_jump_step``, default ``JUMP_NOISE_FACTOR`` × (noise of the wheel + noise of its
-    rail)) are merged into a continuous transition, i.e. dropped from the list."""
+def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=None) -> tuple:
+    """Jumps that only the measurement noise makes, merged into a continuous transition
+    (dropped from the list: Δr is then linear across the grid cell).
+
+    With ``min_jump_step=None`` (default) a jump of a wheel on its rail is the noise's when
+    either
+
+    * its Δr step is at most ``JUMP_NOISE_FACTOR`` × (σ̂_wheel + σ̂_rail), or
+    * the profiles are conformal within the noise over the jump: at the jump both contact
+      points touch, and between them the gap between wheel and rail rises above theirs by
+      at most ``JUMP_BARRIER_FACTOR`` × (σ̂_wheel + σ̂_rail) (:func:`_noise_barrier`) —
+      a deformation of the smooth curves smaller than their uncertainty would let the
+      contact point slide across instead of jumping;
+
+    with σ̂ the estimated measurement noise of each profile (``Profile.noise_mm``; 0 for
+    analytic and standard profiles, so nothing is merged there).  A number keeps only the
+    Δr-step criterion with that limit [mm]; ``0`` keeps every jump.
+    """
     if min_jump_step is not None and not (math.isfinite(min_jump_step) and min_jump_step >= 0):
         raise ContactError(f"min_jump_step must be a number >= 0 mm, got {min_jump_step!r}")
     out = []
     for j in jumps:
-        if min_jump_step is None:
-            sd = sides[_SIDES.index(j.side)]
-            limit = JUMP_NOISE_FACTOR * (_noise_of(sd.wheel) + _noise_of(sd.rail))
-        else:
-            limit = float(min_jump_step)
+        sd = sides[_SIDES.index(j.side)]
+        noise = _noise_of(sd.wheel) + _noise_of(sd.rail)
+        limit = JUMP_NOISE_FACTOR * noise if min_jump_step is None else float(min_jump_step)
         if limit > 0 and abs(j.delta_r_after - j.delta_r_before) <= limit:
+            continue
+        if (min_jump_step is None and noise > 0 and setup is not None
+                and _noise_barrier(setup, j, y, phi) <= JUMP_BARRIER_FACTOR * noise):
             continue
         out.append(j)
     return tuple(out)
+
+
+#: A jump is the noise's when the gap between its two contact points rises by at most this
+#: many times the estimated noise (wheel + rail) [-]: the smooth curves are known to about a
+#: fifth of the noise of the points (a smoothing spline with some 20-40 effective parameters
+#: through 800 points: σ̂ sqrt(p / m)), and the rise is the largest of many differences of three
+#: such values, about 2.5 of their standard deviations (``docs/measured.md`` §3).
+JUMP_BARRIER_FACTOR = 0.5
+
+
+def _noise_barrier(setup, j, y, phi) -> float:
+    """How far the gap between wheel and rail rises between the two contact points of the
+    jump ``j``, above theirs [mm] (inf when it cannot be evaluated).
+
+    At the jump shift both contact points touch; the roll angle at which they do (the gaps
+    at the two wheel points ``u1 = wheel_y_before`` and ``u2 = wheel_y_after`` are equal) is
+    solved from the grid's roll on either side of the jump (Brent's method), and the gap is
+    evaluated with the rigid-wheelset transform of ``docs/contact.md`` at wheel points every
+    0.01 mm between them.  The rise is the largest gap minus the common gap at the ends.
+    """
+    from scipy.optimize import brentq
+
+    side = j.side
+    sign = 1.0 if side == "right" else -1.0
+    wheel, rail = setup.wheel(side), setup.rail(side)
+    u1, u2 = sorted((float(j.wheel_y_before), float(j.wheel_y_after)))
+    lo, hi = wheel.band
+    if not (lo <= u1 < u2 <= hi) or y is None or phi is None:
+        return math.inf
+    pl = rail_placement(setup, side)
+    total = rail.arc_length[-1]
+    sr = np.linspace(0.0, total, max(int(total / 0.01) + 1, 4 * rail.n_points))
+    yt, zt = pl.to_track(*rail.curve(sr), sign)
+    lat = sign * yt
+    run = longest_increasing_run(lat)
+    lat, zt = lat[run], zt[run]
+    u = np.linspace(u1, u2, int(min(max((u2 - u1) / 0.01, 50), 4000)) + 1)
+    Y = sign * (setup.wheel_origin_offset + u)
+    Z = setup.r0_of(side) + wheel.z_at(u)
+
+    def gap(ph):
+        c, s = math.cos(ph), math.sin(ph)
+        return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
+
+    def ends(ph):
+        g = gap(ph)
+        return float(g[0] - g[-1]) if np.isfinite(g[[0, -1]]).all() else math.nan
+
+    phi = np.asarray(phi, dtype=float)
+    k = int(np.clip(np.searchsorted(y, j.y), 1, y.size - 1))
+    a, b = sorted((float(phi[k - 1]), float(phi[k])))
+    root = None
+    for pad in (0.5 * (b - a) + 1e-7, 5.0 * (b - a) + 1e-5, 1e-3):
+        fa, fb = ends(a - pad), ends(b + pad)
+        if math.isfinite(fa) and math.isfinite(fb) and fa * fb <= 0:
+            root = brentq(ends, a - pad, b + pad, xtol=1e-12)
+            break
+    if root is None:
+        return math.inf
+    g = gap(root)
+    return float(np.max(g) - 0.5 * (g[0] + g[-1])) if np.isfinite(g).all() else math.inf
 
 
 def shift_grid(start: float, stop: float, step: float) -> np.ndarray:
@@ -1742,7 +1818,7 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
             jumps = _find_jumps(sides, y, phi, (sl, sr), ql, qr, roll, tolerance)
     else:
         jumps = ()
-    jumps = _drop_noise_jumps(_merge_coincident(jumps), sides, min_jump_step)
+    jumps = _drop_noise_jumps(_merge_coincident(jumps), sides, min_jump_step, setup=setup, y=y, phi=phi)
     cols = {}
     for side_name, q in (("left", ql), ("right", qr)):
         for k, v in q.items():

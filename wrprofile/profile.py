@@ -313,8 +313,9 @@ class Profile(Display):
                    "are exact")
             return f"interpolating cubic spline in arc length ({how})"
         if info["method"] == "noise-level":
-            how = (f"at the noise level (discrepancy principle): FITPACK smoothing condition s = m·noise² = "
-                   f"{info['strength']:.4g} mm² for the estimated noise {self.noise_mm:.4f} mm, {info['knots']} interior knots")
+            how = (f"at the noise level (discrepancy principle): residual sum of squares S = m·noise² = "
+                   f"{info['strength']:.4g} mm² for the estimated noise {self.noise_mm:.4f} mm, least third-derivative "
+                   f"jumps, a knot at every point")
         elif info["method"] == "gcv":
             how = "strength chosen by generalised cross-validation"
         else:
@@ -545,7 +546,7 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
         out = CubicSpline(s, y), CubicSpline(s, z), (0.0, 0.0, "interpolation", None, None)
     else:
         if smoothing is None:
-            sy, sz, strength = noise_level_fit(s, y, z, noise)
+            sy, sz, strength, _ = noise_level_fit(s, y, z, noise)
             method, knots = "noise-level", int(sy.t.size - 8)
         else:
             lam = None if smoothing == "gcv" else float(smoothing)
@@ -553,7 +554,10 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
             sz = make_smoothing_spline(s, z, lam=lam)
             method, knots = ("gcv", None) if lam is None else ("lam", None)
             strength = lam  # make_smoothing_spline does not return the lam that GCV chose
-        res = np.hypot(sy(s) - y, sz(s) - z)
+        # distances to the curve: the residuals normal to it (the tangential part moves a point
+        # along the curve, which the chord-length parameter follows)
+        ty, tz = sy(s, 1), sz(s, 1)
+        res = np.abs((sz(s) - z) * ty - (sy(s) - y) * tz) / np.hypot(ty, tz)
         out = sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()), method, strength, knots)
     if len(_FIT_CACHE) >= _FIT_CACHE_SIZE:
         _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
@@ -562,16 +566,28 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
 
 
 def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
-    """Parametric cubic smoothing spline of ``(y(s), z(s))`` at the noise level, in one FITPACK call.
+    """Parametric cubic smoothing spline of ``(y(s), z(s))`` at the noise level.
 
-    Dierckx's smoothing condition (P. Dierckx, *Curve and Surface Fitting with Splines*,
-    Oxford 1993, §5.3, routine ``parcur``; ``scipy.interpolate.splprep``): the spline with
-    the fewest knots and the least third-derivative jumps whose squared residual sum
-    ``Σ |p_i - c(s_i)|²`` equals ``S = m σ̂²`` (``m`` points, σ̂ = ``noise`` [mm]) — the
-    discrepancy principle (Morozov 1966; Wahba 1990, *Spline Models for Observational
-    Data*, §4.2) solved by the compiled routine directly instead of a search over the
-    strength.  The chord-length parameter ``s`` follows the tangential part of the noise,
-    so the residual is the normal part, which σ̂ (:func:`normal_noise_level`) estimates.
+    The smoothest curve the points allow: among the cubic splines with a knot at every
+    data site, the one with the least sum of squared jumps of the third derivative at the
+    knots (Dierckx's smoothness measure, P. Dierckx, *Curve and Surface Fitting with
+    Splines*, Oxford 1993, §5.2, eq. 5.5; the criterion of FITPACK's ``curfit``/``parcur``)
+    whose squared distances from the points, normal to the curve, sum to
+    ``S = m (τ σ̂)²`` (``m`` points, σ̂ = ``noise`` [mm], τ = ``DISCREPANCY_TAU`` = 1.1) —
+    the discrepancy principle (Morozov 1966; Engl, Hanke & Neubauer 1996, §4.3, with its
+    safety factor τ > 1; Wahba 1990, *Spline Models for Observational Data*, §4.2).  For
+    a given multiplier ``λ`` the coefficients solve ``(BᵀB + λ JᵀJ) c = Bᵀ[y z]`` (``B``
+    the B-spline collocation matrix at the chord-length parameters, ``J`` the
+    third-derivative jumps; one banded Cholesky factorisation, LAPACK ``dpbtrf``); ``λ``
+    is found as in Reinsch's algorithm (C. H. Reinsch, "Smoothing by spline functions",
+    *Numer. Math.* 10, 1967, 177-183) by Newton's method on ``log R_n(log λ) = log S``,
+    safeguarded by bisection, with the slope of the whole residual
+    ``R'(λ) = 2 λ cᵀJᵀJ (BᵀB + λJᵀJ)⁻¹ JᵀJ c``: 4-6 solves.  The normal distances are
+    what σ̂ (:func:`normal_noise_level`) measures: the chord-length parameter follows the
+    tangential part of the noise.  Unlike FITPACK's knot search (``splprep`` with that
+    condition took 10-40 ms and placed knot clusters whose wiggles made contact jumps on
+    noisy wheels), the knots are fixed, so the curve does not depend on where a search
+    put them.
 
     Returns
     -------
@@ -579,14 +595,147 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
         The two coordinate functions on shared knots.
     S : float
         The smoothing condition used [mm²].
+    lam : float
+        The multiplier ``λ`` found (in units of the mean diagonal of ``BᵀB`` over that of
+        ``JᵀJ``) [-].
     """
-    from scipy.interpolate import splprep
-
+    s, y, z = (np.asarray(a, dtype=float) for a in (s, y, z))
     m = s.size
-    target = m * noise * noise
-    tck, _ = splprep([y, z], u=s, k=3, s=target, nest=m + 4, quiet=1)
-    t, c, k = tck
-    return BSpline(t, np.asarray(c[0]), k), BSpline(t, np.asarray(c[1]), k), float(target)
+    target = m * (DISCREPANCY_TAU * noise) ** 2
+    t = np.concatenate((np.full(4, s[0]), s[2:-2], np.full(4, s[-1])))
+    N, j0 = _bspline_rows(t, s)
+    n = t.size - 4
+    # the banded normal matrix BᵀB (upper LAPACK storage, 5 rows) and the right-hand sides
+    ab = np.zeros((5, n))
+    for a in range(4):
+        for b in range(a, 4):
+            ab[4 - (b - a)] += np.bincount(j0 + b, N[:, a] * N[:, b], minlength=n)
+    rhs = np.zeros((n, 2))
+    for a in range(4):
+        rhs[:, 0] += np.bincount(j0 + a, N[:, a] * y, minlength=n)
+        rhs[:, 1] += np.bincount(j0 + a, N[:, a] * z, minlength=n)
+    pb = _jump_penalty_bands(t)
+    idx = j0[:, None] + np.arange(4)
+    # first-derivative rows (degree 2 on the inner knots) for the normal direction of the curve
+    N2, j2 = _bspline_rows(t[1:-1], s, k=2)
+    idx2 = j2[:, None] + np.arange(3)
+    dt = 3.0 / (t[4:n + 3] - t[1:n])
+    scale = float(np.mean(ab[4]) / np.mean(pb[4]))
+    from scipy.linalg import lapack
+
+    def solve(L):
+        lam = scale * 10.0**L
+        cf, info = lapack.dpbtrf(ab + lam * pb, lower=0)
+        if info != 0:  # pragma: no cover - BᵀB + λJᵀJ is positive definite
+            raise ProfileError(f"smoothing: the banded system is singular (LAPACK info {info})")
+        c, _ = lapack.dpbtrs(cf, rhs, lower=0)
+        ry = np.einsum("ij,ij->i", N, c[idx, 0]) - y
+        rz = np.einsum("ij,ij->i", N, c[idx, 1]) - z
+        d = dt[:, None] * np.diff(c, axis=0)
+        ty = np.einsum("ij,ij->i", N2, d[idx2, 0])
+        tz = np.einsum("ij,ij->i", N2, d[idx2, 1])
+        rn = (rz * ty - ry * tz) / np.hypot(ty, tz)
+        Rn = float(rn @ rn)
+        R = float(ry @ ry + rz @ rz)
+        pc = _band_matvec(pb, c)
+        w, _ = lapack.dpbtrs(cf, pc, lower=0)
+        dR = 2.0 * lam * float(np.sum(pc * w))  # dR/dλ of the whole residual, the slope used for Rn
+        # f = log Rn - log S and (about) df/dlog10(λ)
+        return c, math.log(max(Rn, 1e-300)) - math.log(target), math.log(10.0) * lam * dR / max(R, 1e-300)
+
+    # safeguarded Newton on f(log10 λ) = log R - log S: R grows with λ (f increasing); steps of
+    # at most 3 decades, bisection once the root is bracketed and a step leaves the bracket
+    lo, hi = -14.0, 14.0
+    bracketed_lo = bracketed_hi = False
+    L = 0.0
+    c, f, df = solve(L)
+    for _ in range(60):
+        if abs(f) <= _NOISE_FIT_RTOL or hi - lo < 1e-9:
+            break
+        if f < 0:
+            lo, bracketed_lo = L, True
+        else:
+            hi, bracketed_hi = L, True
+        step = -f / df if df > 0 else (3.0 if f < 0 else -3.0)
+        new = L + min(max(step, -3.0), 3.0)
+        if not (lo < new < hi):
+            new = 0.5 * (lo + hi) if (bracketed_lo and bracketed_hi) else min(max(new, lo), hi)
+        if new == L:
+            break
+        L = new
+        c, f, df = solve(L)
+    return BSpline(t, c[:, 0], 3), BSpline(t, c[:, 1], 3), float(target), float(10.0**L)
+
+
+#: Safety factor τ of the discrepancy principle: the normal residual rms of the noise-level fit is
+#: τ σ̂ (Morozov's principle ``‖residual‖ = τ δ`` with ``τ > 1``: H. W. Engl, M. Hanke, A. Neubauer,
+#: *Regularization of Inverse Problems*, Kluwer 1996, §4.3, eq. 4.57).  1.1 covers the
+#: uncertainty of the estimate σ̂ (about ±10 % on 800 points); with τ = 1 the curve keeps some of
+#: the noise, and tan γe(3 mm) of noisy S1002 copies on 60E1 spreads by 0.010-0.013 over 10
+#: seeds instead of 0.004-0.005 (``docs/measured.md`` §3).
+DISCREPANCY_TAU = 1.1
+#: Relative tolerance on the residual sum of squares of the noise-level fit (0.2 %: the rms
+#: residual within 0.1 % of the noise) [-].
+_NOISE_FIT_RTOL = 2e-3
+
+
+def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3):
+    """The ``k + 1`` non-zero B-spline values at each ``x`` and the index of the first
+    (Cox-de Boor recurrence; de Boor, *A Practical Guide to Splines*, 1978, ch. X)."""
+    n = t.size - k - 1
+    j = np.clip(np.searchsorted(t, x, side="right") - 1, k, n - 1)
+    N = np.zeros((x.size, k + 1))
+    N[:, 0] = 1.0
+    left = np.empty((x.size, k + 1))
+    right = np.empty((x.size, k + 1))
+    for d in range(1, k + 1):
+        left[:, d] = x - t[j + 1 - d]
+        right[:, d] = t[j + d] - x
+        saved = np.zeros(x.size)
+        for r in range(d):
+            tmp = N[:, r] / (right[:, r + 1] + left[:, d - r])
+            N[:, r] = saved + right[:, r + 1] * tmp
+            saved = left[:, d - r] * tmp
+        N[:, d] = saved
+    return N, j - k
+
+
+def _jump_penalty_bands(t: np.ndarray, k: int = 3) -> np.ndarray:
+    """``JᵀJ`` in upper LAPACK band storage, ``J`` the jumps of the ``k``-th derivative of a
+    spline on knots ``t`` at its interior knots as a function of its coefficients (the
+    derivative's coefficients by differences, de Boor 1978, ch. X, eq. 15)."""
+    n = t.size - k - 1
+    R = np.ones((n, 1))  # row i acts on coefficients i ... i + width - 1
+    tt = t
+    for d in range(k, 0, -1):
+        i = np.arange(R.shape[0] - 1)
+        w = d / (tt[i + d + 1] - tt[i + 1])
+        new = np.zeros((R.shape[0] - 1, R.shape[1] + 1))
+        new[:, 1:] += R[1:]
+        new[:, :-1] -= R[:-1]
+        R = w[:, None] * new
+        tt = tt[1:-1]
+    J = np.zeros((R.shape[0] - 1, R.shape[1] + 1))
+    J[:, 1:] += R[1:]
+    J[:, :-1] -= R[:-1]
+    rows = np.arange(J.shape[0])
+    width = J.shape[1]
+    pb = np.zeros((width, n))
+    for d in range(width):
+        for q in range(width - d):
+            pb[width - 1 - d] += np.bincount(rows + q + d, J[:, q] * J[:, q + d], minlength=n)
+    return pb
+
+
+def _band_matvec(ab: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Symmetric band matrix (upper LAPACK storage) times ``x`` (columns)."""
+    kd = ab.shape[0] - 1
+    out = ab[kd][:, None] * x
+    for d in range(1, kd + 1):
+        band = ab[kd - d, d:][:, None]
+        out[:-d] += band * x[d:]
+        out[d:] += band * x[:-d]
+    return out
 
 
 def longest_increasing_run(v: np.ndarray) -> slice:
