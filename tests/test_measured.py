@@ -256,7 +256,9 @@ def test_cli_prints_the_cant_decision(capsys, shared_data):
     c = shared_data / "contact"
     assert main(["conicity", "--rail", str(c / "MBench_UIC60_v3.prr"), "--amplitudes=2:3:1", "--json"]) == 0
     err = capsys.readouterr().err
-    assert "already inclined (1:40), no rotation" in err and err.count("\n") == 1
+    assert "already inclined (1:40), no rotation" in err
+    # and one line for the smoothing of the measured rail file (used on both sides)
+    assert err.count("\n") == 2 and "wrprofile: rails MBench_UIC60_v3" in err and "estimated noise" in err
     assert main(["conicity", "--rail", str(c / "avg_HR.BAN"), "--rail-upright", "--rail-inclined"]) == 2
 
 

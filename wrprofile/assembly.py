@@ -341,7 +341,15 @@ class Setup(Display):
             "rail_right_rotation_rad": self.rail_angle("right"),
             "rail_placement": "by profile origin" if self.rail_origin_offset is not None else "by gauge",
             "effective_gauge_mm": self.effective_gauge(),
+            **self._smoothing_record(),
         }
+
+    def _smoothing_record(self) -> dict:
+        """``{"smoothing": {slot: Profile.smoothing_info}}`` for the measured profiles (none: ``{}``)."""
+        out = {slot: getattr(self, slot).smoothing_info
+               for slot in ("wheel_left", "wheel_right", "rail_left", "rail_right")
+               if not getattr(self, slot).analytic}
+        return {"smoothing": out} if out else {}
 
     def effective_gauge(self) -> float:
         """Distance between the gauge points of the placed rails [mm].

@@ -988,11 +988,18 @@ class _Projector:
         self.tree = cKDTree(np.column_stack((self.sc.y, self.sc.z)))
         self.air = 1.0 if b.kind == "wheel" else -1.0  # air side: +z for a wheel, -z for a rail
 
-    def __call__(self, py: np.ndarray, pz: np.ndarray):
-        """Foot parameter ``s``, foot point, unit air-side normal and signed distance."""
+    def __call__(self, py: np.ndarray, pz: np.ndarray, s0: np.ndarray | None = None):
+        """Foot parameter ``s``, foot point, unit air-side normal and signed distance.
+
+        ``s0``: foot parameters of nearby points (the previous iteration of a fit) to start
+        Newton's method from instead of the nearest point of the dense scan.
+        """
         b, sc = self.b, self.sc
-        _, k = self.tree.query(np.column_stack((py, pz)))
-        s = sc.s[k].copy()
+        if s0 is None:
+            _, k = self.tree.query(np.column_stack((py, pz)))
+            s = sc.s[k].copy()
+        else:
+            s = np.array(s0, dtype=float)
         for _ in range(8):  # Newton on g(s) = (C(s) - P) . C'(s) = 0
             cy, cz, d1y, d1z, d2y, d2z = b.curve_jet(s)
             ey, ez = cy - py, cz - pz
@@ -1016,19 +1023,21 @@ def _rot(angle: float, y, z):
     return y * c + z * s, -y * s + z * c
 
 
-def _fit(proj: _Projector, py: np.ndarray, pz: np.ndarray, mode: str, label: str):
+def _fit(proj: _Projector, py: np.ndarray, pz: np.ndarray, mode: str, label: str, tol: float = 1e-11):
     """Gauss-Newton fit of the motion ``X -> R(theta) X + t`` of ``b`` to the points of ``a``.
 
     The distance of ``P`` to the moved ``b`` equals the distance of ``R(theta)^-1 (P - t)``
     to ``b``.  A further small motion ``dX = dt + dtheta (X_z, -X_y)`` of the moved curve
     changes it by ``-n_m . dX`` (``n_m`` the moved normal), which gives the Jacobian.
-    Points whose foot is an end of ``b`` are left out.
+    Points whose foot is an end of ``b`` are left out.  Converged when a step moves by less
+    than ``tol`` [mm, rad].
     """
     t = np.zeros(2)
     theta = 0.0
+    s = None  # foot parameters of the last iteration: Newton starts there once the motion is small
     for _ in range(_FIT_MAXITER):
         qy, qz = _rot(-theta, py - t[0], pz - t[1])
-        s, cy, cz, ny, nz, d = proj(qy, qz)
+        s, cy, cz, ny, nz, d = proj(qy, qz, s)
         inner = (s > 0.0) & (s < proj.sc.length)
         if inner.sum() < 3:
             raise ProfileError(f"{label}: the best fit moved the profiles apart (no overlapping points left)")
@@ -1044,8 +1053,10 @@ def _fit(proj: _Projector, py: np.ndarray, pz: np.ndarray, mode: str, label: str
         ty, tz = _rot(dth, t[0], t[1])
         t = np.array([ty + delta[0], tz + delta[1]])
         theta += dth
-        if np.max(np.abs(delta)) < 1e-11:
+        if np.max(np.abs(delta)) < tol:
             break
+        if np.max(np.abs(delta)) > 0.25:  # a large step (Newton moves a foot by 8 x 0.04 mm at most): search afresh
+            s = None
     else:
         raise ProfileError(f"{label}: the {mode} fit did not converge in {_FIT_MAXITER} iterations")
     qy, qz = _rot(-theta, py - t[0], pz - t[1])
@@ -1154,6 +1165,8 @@ def compare_profiles(a: Profile, b: Profile, *, fit: FitMode = "translation") ->
 #: Depth below the top of the head over which :func:`estimate_rail_cant` fits the nominal head [mm]
 #: (the head proper: below it a measurement may reach the web or the gauge's own supports).
 CANT_FIT_DEPTH = 30.0
+#: Arc-length spacing of the points of the smooth rail curve fitted by :func:`estimate_rail_cant` [mm].
+CANT_SAMPLE_SPACING = 0.4
 #: Rail heads :func:`estimate_rail_cant` tries (EN 13674-1 and the UIC60 21/52 variant).
 #: Largest rms distance [mm] of a head fit that still estimates a cant, and the largest cant
 #: [deg] believed: a worse fit is not a rail head of the known family (a circular test head,
@@ -1244,45 +1257,207 @@ def estimate_rail_cant(profile: Profile, *, references: tuple[str, ...] = CANT_R
 
 
 _CANT_CACHE: dict = {}
+#: Convergence of the head fits of :func:`estimate_rail_cant` [mm, rad]: 1e-7 rad is 6e-6°,
+#: far below the 0.1° the decision needs.
+_CANT_FIT_TOL = 1e-7
+#: A head fit that turns the head beyond this is abandoned [deg]: no cant beyond
+#: ``CANT_MAX_DEG`` is accepted, and a fit that has turned three times as far does not come back.
+_CANT_GIVE_UP_DEG = 30.0
+#: ... or moves it further than this from the data [mm] (the data are aligned on the rail's centre
+#: line and top, ``wrprofile.convention.align_rail``).
+_CANT_GIVE_UP_MM = 50.0
+#: Newton's method for the foot points of the head fits stops at steps below this [mm].
+_CANT_FOOT_TOL = 1e-10
 
 
 def _estimate_rail_cant(profile: Profile, references: tuple[str, ...], depth: float) -> CantEstimate:
     _, z_top = highest_point(profile)
     total = profile.arc_length[-1]
-    s = np.linspace(0.0, total, max(int(total / 0.4) + 1, 50))
+    s = np.linspace(0.0, total, max(int(total / CANT_SAMPLE_SPACING) + 1, 50))
     py, pz = profile.curve(s)
     keep = pz - z_top <= depth
     py, pz = py[keep], pz[keep]
     if py.size < 20:
         raise ProfileError(f"{profile.label}: only {py.size} points within {depth:g} mm of the top; the cant cannot "
                            "be estimated")
+    heads = _heads(tuple(references))
+    K, n = len(references), py.size
+    errors: list = [None] * K
+    use = np.ones((K, n), dtype=bool)
+    t = np.zeros((K, 2))
+    theta = np.zeros(K)
+    d = np.zeros((K, n))
+    for rnd in range(2):
+        t, theta, d, errors = heads.fit(py, pz, use, t, theta, errors, profile.label)
+        if rnd == 1:
+            break
+        # trim: points further than 3 robust standard deviations from the fitted head are left out
+        for k in range(K):
+            if errors[k] is not None:
+                continue
+            scale = max(1.4826 * float(np.median(np.abs(d[k][use[k]]))), 0.02 / 3.0)
+            use[k] = np.abs(d[k]) <= 3.0 * scale
+            if use[k].sum() < 20:
+                errors[k] = f"{profile.label}: too few points match the {references[k]} head"
     best = None
-    errors = []
-    for name in references:
-        proj = _standard_projector(name)
-        use = np.ones(py.size, dtype=bool)
-        try:
-            for rnd in range(2):
-                tr, theta, d = _fit(proj, py[use], pz[use], "rigid", f"{profile.label} vs {name}")
-                if rnd == 1:
-                    break
-                qy, qz = _rot(-theta, py - tr[0], pz - tr[1])
-                dall = proj(qy, qz)[5]
-                scale = max(1.4826 * float(np.median(np.abs(dall[use]))), 0.02 / 3.0)
-                use = np.abs(dall) <= 3.0 * scale
-                if use.sum() < 20:
-                    raise ProfileError(f"{profile.label}: too few points match the {name} head")
-        except ProfileError as exc:
-            errors.append(str(exc))
+    for k, name in enumerate(references):
+        if errors[k] is not None:
             continue
-        rms = float(np.sqrt(np.mean(d**2)))
+        dk = d[k][use[k]]
+        rms = float(np.sqrt(np.mean(dk**2)))
         if best is None or rms < best.rms:
-            best = CantEstimate(float(theta), name, rms, float(np.abs(d).max()), int(py.size), int(use.sum()))
+            best = CantEstimate(float(theta[k]), name, rms, float(np.abs(dk).max()), int(n), int(use[k].sum()))
+    if best is None and any(e and ("beyond" in e or "apart (by" in e) for e in errors):
+        raise ProfileError(f"{profile.label}: the head matches no nominal head (the fits turn or move it beyond "
+                           f"{_CANT_GIVE_UP_DEG:g}° or {_CANT_GIVE_UP_MM:g} mm; a cant is estimated only for rms <= "
+                           f"{CANT_MAX_RMS_MM:g} mm and |cant| <= {CANT_MAX_DEG:g}°)")
     if best is None:
-        raise ProfileError(f"{profile.label}: no nominal head could be fitted to estimate the cant ({errors[0]})")
+        raise ProfileError(f"{profile.label}: no nominal head could be fitted to estimate the cant "
+                           f"({next(e for e in errors if e)})")
     if best.rms > CANT_MAX_RMS_MM or abs(best.degrees) > CANT_MAX_DEG:
         raise ProfileError(
             f"{profile.label}: the head matches no nominal head (best {best.reference}: rms {best.rms:.3f} mm, "
             f"rotation {best.degrees:+.2f}°; a cant is estimated only for rms <= {CANT_MAX_RMS_MM:g} mm and "
             f"|cant| <= {CANT_MAX_DEG:g}°)")
     return best
+
+
+_HEADS: dict = {}
+
+
+def _heads(references: tuple[str, ...]) -> "_Heads":
+    """The nominal heads of ``references``, prepared once per process."""
+    if references not in _HEADS:
+        _HEADS[references] = _Heads(references)
+    return _HEADS[references]
+
+
+class _Heads:
+    """Several standard rail heads fitted to the same points at once (:func:`estimate_rail_cant`).
+
+    The rigid Gauss-Newton fit of :func:`_fit` (foot points by Newton's method on the
+    projection condition from the nearest point of a dense scan, normal distances, the
+    motion ``X -> R(θ) X + t``) run for every head in the same array operations: the heads'
+    spline pieces are stacked, so one evaluation serves all of them.
+    """
+
+    def __init__(self, references: tuple[str, ...]):
+        self.names = references
+        self.projs = [_standard_projector(name) for name in references]
+        starts, coefs, first, last, offset, length = [], [], [], [], [], []
+        off = 0.0
+        count = 0
+        for p in self.projs:
+            x, _, c = p.b._pp
+            starts.append(x[:-1] + off)
+            coefs.append(c)
+            first.append(count)
+            count += x.size - 1
+            last.append(count - 1)
+            offset.append(off)
+            length.append(p.sc.length)
+            off += float(x[-1]) + 1000.0
+        self.starts = np.concatenate(starts)
+        self.c = np.concatenate(coefs)
+        self.first, self.last = np.array(first)[:, None], np.array(last)[:, None]
+        self.offset = np.array(offset)[:, None]
+        self.length = np.array(length)[:, None]
+        self.air = -1.0  # rails: the air side is -z
+
+    def jet(self, s, rows):
+        """``(y, z, y', z', y'', z'')`` of the heads ``rows`` at their own arc lengths ``s`` (k, n)."""
+        g = s + self.offset[rows]
+        i = np.clip(np.searchsorted(self.starts, g, side="right") - 1, self.first[rows], self.last[rows])
+        u = g - self.starts[i]
+        k = self.c[i]
+        y3, y2, y1, y0, z3, z2, z1, z0 = (k[..., j] for j in range(8))
+        return (((y3 * u + y2) * u + y1) * u + y0, ((z3 * u + z2) * u + z1) * u + z0,
+                (3.0 * y3 * u + 2.0 * y2) * u + y1, (3.0 * z3 * u + 2.0 * z2) * u + z1,
+                6.0 * y3 * u + 2.0 * y2, 6.0 * z3 * u + 2.0 * z2)
+
+    def project(self, qy, qz, rows, s=None, cold=None):
+        """Foot ``s``, foot point, unit air-side normal and signed distance of ``(qy, qz)`` (k, n)
+        on the heads ``rows``; Newton's method from ``s`` or, where ``s`` is None or ``cold`` (k,)
+        is True, from the nearest scan point."""
+        s = np.empty(qy.shape) if s is None else np.array(s, dtype=float)
+        for m, k in enumerate(rows):
+            if cold is None or cold[m]:
+                p = self.projs[k]
+                _, idx = p.tree.query(np.column_stack((qy[m], qz[m])))
+                s[m] = p.sc.s[idx]
+        length = self.length[rows]
+        for _ in range(8):  # Newton on g(s) = (C(s) - P) . C'(s) = 0
+            cy, cz, d1y, d1z, d2y, d2z = self.jet(s, rows)
+            ey, ez = cy - qy, cz - qz
+            g = ey * d1y + ez * d1z
+            h = d1y**2 + d1z**2 + ey * d2y + ez * d2z
+            step = np.where(h > 0, g / np.where(h > 0, h, 1.0), 0.0)
+            step = np.clip(step, -2 * _SCAN_DS, 2 * _SCAN_DS)
+            s = np.clip(s - step, 0.0, length)
+            if np.max(np.abs(step), initial=0.0) < _CANT_FOOT_TOL:
+                break
+        cy, cz, ty, tz, _, _ = self.jet(s, rows)
+        tn = np.hypot(ty, tz)
+        ny, nz = -self.air * tz / tn, self.air * ty / tn
+        return s, cy, cz, ny, nz, (qy - cy) * ny + (qz - cz) * nz
+
+    def fit(self, py, pz, use, t, theta, errors, label):
+        """Rigid fits of all heads (those without an error) to the points ``use`` (K, n), from
+        the motions ``t`` (K, 2), ``theta`` (K,); returns the motions, the normal distances of
+        all points and the errors.  A head whose step is below ``_CANT_FIT_TOL`` stops."""
+        K, n = len(self.names), py.size
+        t, theta, errors = t.copy(), theta.copy(), list(errors)
+        active = np.array([e is None for e in errors])
+        feet = np.zeros((K, n))
+        cold = np.ones(K, dtype=bool)
+        for _ in range(_FIT_MAXITER):
+            rows = np.flatnonzero(active)
+            if rows.size == 0:
+                break
+            c, sn = np.cos(theta[rows])[:, None], np.sin(theta[rows])[:, None]
+            dy, dz = py[None, :] - t[rows, :1], pz[None, :] - t[rows, 1:]
+            qy, qz = dy * c - dz * sn, dy * sn + dz * c  # _rot(-theta, P - t)
+            s, cy, cz, ny, nz, d = self.project(qy, qz, rows, feet[rows], cold[rows])
+            feet[rows] = s
+            cold[rows] = False
+            inner = (s > 0.0) & (s < self.length[rows]) & use[rows]
+            nmy, nmz = ny * c + nz * sn, -ny * sn + nz * c  # _rot(theta, n)
+            cmy, cmz = cy * c + cz * sn + t[rows, :1], -cy * sn + cz * c + t[rows, 1:]
+            J = np.stack((nmy, nmz, nmy * cmz - nmz * cmy), axis=-1)
+            for m, k in enumerate(rows):
+                name = self.names[k]
+                if inner[m].sum() < 3:
+                    errors[k] = f"{label} vs {name}: the best fit moved the profiles apart (no overlapping points left)"
+                    active[k] = False
+                    continue
+                delta, _, rank, _ = np.linalg.lstsq(J[m][inner[m]], d[m][inner[m]], rcond=None)
+                if rank < 3:
+                    errors[k] = f"{label} vs {name}: the profiles have too little shape in the overlap for a rigid fit"
+                    active[k] = False
+                    continue
+                dth = float(delta[2])
+                ty, tz = _rot(dth, t[k, 0], t[k, 1])
+                t[k] = (ty + delta[0], tz + delta[1])
+                theta[k] += dth
+                step = float(np.max(np.abs(delta)))
+                if step < _CANT_FIT_TOL:
+                    active[k] = False
+                elif float(np.hypot(*t[k])) > _CANT_GIVE_UP_MM:
+                    errors[k] = f"{label} vs {name}: the best fit moved the profiles apart (by {np.hypot(*t[k]):.0f} mm)"
+                    active[k] = False
+                elif abs(theta[k]) > math.radians(_CANT_GIVE_UP_DEG):
+                    errors[k] = (f"{label} vs {name}: the fit turned the head by {math.degrees(theta[k]):+.0f}°, beyond "
+                                 f"{_CANT_GIVE_UP_DEG:g}°")
+                    active[k] = False
+                # a large step (Newton moves a foot by 8 x 0.04 mm at most): search afresh
+                cold[k] = step > 0.25
+        else:
+            for k in np.flatnonzero(active):
+                errors[k] = f"{label} vs {self.names[k]}: the rigid fit did not converge in {_FIT_MAXITER} iterations"
+        rows = np.arange(K)
+        c, sn = np.cos(theta)[:, None], np.sin(theta)[:, None]
+        dy, dz = py[None, :] - t[:, :1], pz[None, :] - t[:, 1:]
+        d = self.project(dy * c - dz * sn, dy * sn + dz * c, rows, feet)[5]
+        return t, theta, d, errors
+
+

@@ -300,6 +300,25 @@ class Profile(Display):
                 "residual_max_mm": mx, "noise_mm": self.noise_mm}
 
     @property
+    def smoothing_summary(self) -> str:
+        """The smoothing in a few words with its strength, residual and estimated noise (one CLI line)."""
+        if self.analytic:
+            return "exact (analytic points, interpolated)"
+        info = self.smoothing_info
+        v = self.noise_mm
+        noise = f"estimated noise {v:.4f} mm" if v >= 1e-4 or v == 0 else f"estimated noise {v:.1e} mm"
+        if info["method"] == "interpolation":
+            why = "smoothing=0" if self.smoothing == 0 else f"exact data: noise below {EXACT_NOISE:g} mm"
+            return f"interpolated ({why}), residual rms 0 mm, {noise}"
+        if info["method"] == "noise-level":
+            how = f"at the noise level, S = {info['strength']:.4g} mm²"
+        elif info["method"] == "gcv":
+            how = "by generalised cross-validation"
+        else:
+            how = f"with lam = {info['strength']:g}"
+        return f"smoothed {how}, residual rms {info['residual_rms_mm']:.4f} mm, {noise}"
+
+    @property
     def smoothing_description(self) -> str:
         """One line saying how the curve was made, for reports and the CLI."""
         if self.analytic:

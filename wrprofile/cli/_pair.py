@@ -119,10 +119,27 @@ def _print_profile_warnings(profiles) -> None:
                 print(f"wrprofile: {p.label}: {step}", file=sys.stderr)
 
 
+def _print_smoothing(profiles: dict) -> None:
+    """One stderr line per measured profile file: how its curve was smoothed (strength,
+    residual rms, estimated noise; ``Profile.smoothing_summary``)."""
+    seen = {}
+    for slot, p in profiles.items():
+        if p.analytic:
+            continue
+        kind, side = slot.split("_")[0], slot.split("_")[1]
+        seen.setdefault((p.label, p.content_key), []).append((side, kind, p))
+    for uses in seen.values():
+        sides = [u[0] for u in uses]
+        kind, p = uses[0][1], uses[0][2]
+        who = f"{kind}s" if len(sides) == 2 else f"{sides[0]} {kind}"
+        print(f"wrprofile: {who} {p.label}: {p.smoothing_summary}", file=sys.stderr)
+
+
 def setup_from_args(args) -> Setup:
     """The :class:`~wrprofile.assembly.Setup` described by the pair options.
 
-    Decisions taken for the user are printed to stderr, one line each: whether each
+    Decisions taken for the user are printed to stderr, one line each: how each measured
+    profile was smoothed (strength, residual rms, estimated noise), whether each
     measured rail is upright or already inclined (:func:`wrprofile.assembly.decide_rail_position`,
     overridden by ``--rail-inclined`` / ``--rail-upright``), and a wheel's r0 taken from its
     file's header diameter (:func:`wrprofile.assembly.r0_from_header`, overridden by ``--r0``).
@@ -141,6 +158,7 @@ def setup_from_args(args) -> Setup:
         rail_right=load_pair_profile(rr, "rail", "right", align=args.rail_origin_offset is None, smoothing=smoothing),
     )
     _print_profile_warnings(profiles.values())
+    _print_smoothing(profiles)
     r0 = {}
     for side in ("left", "right"):
         given = getattr(args, f"r0_{side}")
@@ -160,19 +178,23 @@ def setup_from_args(args) -> Setup:
     position = rail_position_from_args(args)
     inclined = {}
     said = set()
+    ambiguous = []  # (who, sides, decision): said once the setup exists, with both readings' tan γe
     for side in ("left", "right"):
         rail = profiles[f"rail_{side}"]
         decision = decide_rail_position(rail, inclination, position)
         inclined[side] = decision.inclined
         if decision.text in said:  # the same rail file on both sides: said once
+            ambiguous = [(w, s + (side,), d) if d.text == decision.text else (w, s, d) for w, s, d in ambiguous]
             continue
         said.add(decision.text)
         both = "rails" if rr == rl else f"{side} rail"
-        if decision.warning:
+        if decision.warning and math.isfinite(decision.cant_deg):
+            ambiguous.append((both, (side,), decision))
+        elif decision.warning:
             print(f"wrprofile: warning: {both}: {decision.warning}", file=sys.stderr)
         elif not rail.analytic and position == "auto" and not inclination.already_inclined:
             print(f"wrprofile: {both}: {decision.text}", file=sys.stderr)
-    return Setup(
+    setup = Setup(
         **profiles,
         gauge=args.gauge,
         gauge_depth=args.gauge_depth,
@@ -185,6 +207,32 @@ def setup_from_args(args) -> Setup:
         rail_left_inclined=inclined["left"],
         rail_right_inclined=inclined["right"],
     )
+    for who, sides, decision in ambiguous:
+        print(f"wrprofile: warning: {who}: {_with_both_conicities(decision.warning, setup, sides, args)}",
+              file=sys.stderr)
+    return setup
+
+
+def _with_both_conicities(warning: str, setup: Setup, sides, args) -> str:
+    """The ambiguous-cant warning with tan γe at the reference amplitude under both readings of
+    the rails ``sides`` (already inclined / upright; EN 15302 via ``wrprofile.conicity.conicity_of``)."""
+    from wrprofile.conicity import conicity_of
+    from wrprofile.errors import WrProfileError
+
+    values = {}
+    try:
+        for reading in (True, False):
+            variant = setup.replace(**{f"rail_{s}_inclined": reading for s in sides})
+            res = conicity_of(variant, roll=not getattr(args, "no_roll", False))
+            values[reading] = (float(res.tan_gamma_e_reference), float(res.reference_amplitude))
+        amp = values[True][1]
+        same = abs(values[False][1] - amp) < 1e-9
+        effect = (f"tan γe at the reference amplitude {amp:g} mm: {values[True][0]:.3f} if already inclined, "
+                  f"{values[False][0]:.3f} if upright" + ("" if same else f" (reference amplitude {values[False][1]:g} mm)"))
+    except WrProfileError as exc:
+        effect = f"tan γe under both readings not computed ({str(exc).splitlines()[0]})"
+    key = "; give --rail-inclined or --rail-upright"
+    return warning.replace(key, f"; {effect}{key}") if key in warning else f"{warning}; {effect}"
 
 
 def rail_position_from_args(args) -> str:
