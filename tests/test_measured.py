@@ -198,6 +198,17 @@ def test_no_more_jumps_than_the_noise_free_profile(ten_noisy_copies, noise_free,
     assert max(counts) <= n_ref, counts  # measured: 4-6 against 6 (without the merge: 8-14)
 
 
+def test_a_jump_of_both_wheels_is_not_merged_as_a_slide(shared_data):
+    """avg_wheel on avg_HR: at ±9.18 mm both wheels jump (Δr step 9.3 mm, the roll jumps); the
+    jumping wheel's own gap has no barrier, but that is no slide: the jump stays."""
+    setup = Setup.from_profiles(read_profile(shared_data / "contact" / "avg_wheel.whl"),
+                                read_profile(shared_data / "contact" / "avg_HR.BAN"))
+    table = contact_table(setup)
+    both = [j for j in table.jumps if j.also]
+    assert len(both) == 2 and all(abs(j.delta_r_after - j.delta_r_before) > 5 for j in both)
+    assert len(table.jumps) == len(contact_table(setup, min_jump_step=0).jumps) == 8
+
+
 def test_noise_jumps_are_merged_and_real_ones_kept(tmp_path):
     """The criterion itself: on a noisy copy the jumps whose gap barrier is within the noise go,
     the flange jumps (barrier 20-45 µm against 0.5 × 0.01 mm) stay; min_jump_step=0 keeps all."""
@@ -211,7 +222,7 @@ def test_noise_jumps_are_merged_and_real_ones_kept(tmp_path):
     limit = JUMP_BARRIER_FACTOR * w.noise_mm
     for j in every.jumps:
         step = abs(j.delta_r_after - j.delta_r_before)
-        noise_made = step <= 10 * w.noise_mm or _noise_barrier(setup, j, every.y, every.roll) <= limit
+        noise_made = step <= 10 * w.noise_mm or (not j.also and _noise_barrier(setup, j, every.y, every.roll) <= limit)
         assert (j in kept.jumps) is not noise_made, j
     flange = [j for j in kept.jumps if abs(j.y) > 4]
     assert len(flange) == 4 and all(_noise_barrier(setup, j, every.y, every.roll) > 0.015 for j in flange)

@@ -1636,7 +1636,8 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
       points touch, and between them the gap between wheel and rail rises above theirs by
       at most ``JUMP_BARRIER_FACTOR`` × (σ̂_wheel + σ̂_rail) (:func:`_noise_barrier`) —
       a deformation of the smooth curves smaller than their uncertainty would let the
-      contact point slide across instead of jumping;
+      contact point slide across instead of jumping (not for a jump of both wheels at
+      once, ``also``: there the roll angle jumps, which no slide explains);
 
     with σ̂ the estimated measurement noise of each profile (``Profile.noise_mm``; 0 for
     analytic and standard profiles, so nothing is merged there).  A number keeps only the
@@ -1645,14 +1646,15 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
     if min_jump_step is not None and not (math.isfinite(min_jump_step) and min_jump_step >= 0):
         raise ContactError(f"min_jump_step must be a number >= 0 mm, got {min_jump_step!r}")
     out = []
+    rails: dict = {}  # placed rail surfaces, per side, for _noise_barrier
     for j in jumps:
         sd = sides[_SIDES.index(j.side)]
         noise = _noise_of(sd.wheel) + _noise_of(sd.rail)
         limit = JUMP_NOISE_FACTOR * noise if min_jump_step is None else float(min_jump_step)
         if limit > 0 and abs(j.delta_r_after - j.delta_r_before) <= limit:
             continue
-        if (min_jump_step is None and noise > 0 and setup is not None
-                and _noise_barrier(setup, j, y, phi) <= JUMP_BARRIER_FACTOR * noise):
+        if (min_jump_step is None and noise > 0 and setup is not None and not j.also
+                and _noise_barrier(setup, j, y, phi, rails) <= JUMP_BARRIER_FACTOR * noise):
             continue
         out.append(j)
     return tuple(out)
@@ -1666,7 +1668,7 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
 JUMP_BARRIER_FACTOR = 0.5
 
 
-def _noise_barrier(setup, j, y, phi) -> float:
+def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
     """How far the gap between wheel and rail rises between the two contact points of the
     jump ``j``, above theirs [mm] (inf when it cannot be evaluated).
 
@@ -1685,13 +1687,16 @@ def _noise_barrier(setup, j, y, phi) -> float:
     lo, hi = wheel.band
     if not (lo <= u1 < u2 <= hi) or y is None or phi is None:
         return math.inf
-    pl = rail_placement(setup, side)
-    total = rail.arc_length[-1]
-    sr = np.linspace(0.0, total, max(int(total / 0.01) + 1, 4 * rail.n_points))
-    yt, zt = pl.to_track(*rail.curve(sr), sign)
-    lat = sign * yt
-    run = longest_increasing_run(lat)
-    lat, zt = lat[run], zt[run]
+    rails = {} if rails is None else rails
+    if side not in rails:  # the placed rail surface, lateral towards the field side (as contact's tables)
+        pl = rail_placement(setup, side)
+        total = rail.arc_length[-1]
+        sr = np.linspace(0.0, total, max(int(total / 0.01) + 1, 4 * rail.n_points))
+        yt, zt = pl.to_track(*rail.curve(sr), sign)
+        lat = sign * yt
+        run = longest_increasing_run(lat)
+        rails[side] = (lat[run], zt[run])
+    lat, zt = rails[side]
     u = np.linspace(u1, u2, int(min(max((u2 - u1) / 0.01, 50), 4000)) + 1)
     Y = sign * (setup.wheel_origin_offset + u)
     Z = setup.r0_of(side) + wheel.z_at(u)
