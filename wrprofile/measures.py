@@ -1287,8 +1287,9 @@ def _estimate_rail_cant(profile: Profile, references: tuple[str, ...], depth: fl
     t = np.zeros((K, 2))
     theta = np.zeros(K)
     d = np.zeros((K, n))
+    feet = None
     for rnd in range(2):
-        t, theta, d, errors = heads.fit(py, pz, use, t, theta, errors, profile.label)
+        t, theta, d, errors, feet = heads.fit(py, pz, use, t, theta, errors, profile.label, feet)
         if rnd == 1:
             break
         # trim: points further than 3 robust standard deviations from the fitted head are left out
@@ -1375,10 +1376,11 @@ class _Heads:
                 (3.0 * y3 * u + 2.0 * y2) * u + y1, (3.0 * z3 * u + 2.0 * z2) * u + z1,
                 6.0 * y3 * u + 2.0 * y2, 6.0 * z3 * u + 2.0 * z2)
 
-    def project(self, qy, qz, rows, s=None, cold=None):
+    def project(self, qy, qz, rows, s=None, cold=None, reach=None):
         """Foot ``s``, foot point, unit air-side normal and signed distance of ``(qy, qz)`` (k, n)
         on the heads ``rows``; Newton's method from ``s`` or, where ``s`` is None or ``cold`` (k,)
-        is True, from the nearest scan point."""
+        is True, from the nearest scan point.  ``reach`` (k,): how far a foot may have moved
+        since ``s`` [mm] (the Newton steps are limited to it, at least 2 scan steps)."""
         s = np.empty(qy.shape) if s is None else np.array(s, dtype=float)
         for m, k in enumerate(rows):
             if cold is None or cold[m]:
@@ -1386,13 +1388,16 @@ class _Heads:
                 _, idx = p.tree.query(np.column_stack((qy[m], qz[m])))
                 s[m] = p.sc.s[idx]
         length = self.length[rows]
+        clip = np.full((len(rows), 1), 2 * _SCAN_DS)
+        if reach is not None:
+            clip = np.maximum(clip, np.where(cold, 0.0, reach)[:, None] if cold is not None else reach[:, None])
         for _ in range(8):  # Newton on g(s) = (C(s) - P) . C'(s) = 0
             cy, cz, d1y, d1z, d2y, d2z = self.jet(s, rows)
             ey, ez = cy - qy, cz - qz
             g = ey * d1y + ez * d1z
             h = d1y**2 + d1z**2 + ey * d2y + ez * d2z
             step = np.where(h > 0, g / np.where(h > 0, h, 1.0), 0.0)
-            step = np.clip(step, -2 * _SCAN_DS, 2 * _SCAN_DS)
+            step = np.clip(step, -clip, clip)
             s = np.clip(s - step, 0.0, length)
             if np.max(np.abs(step), initial=0.0) < _CANT_FOOT_TOL:
                 break
@@ -1401,15 +1406,18 @@ class _Heads:
         ny, nz = -self.air * tz / tn, self.air * ty / tn
         return s, cy, cz, ny, nz, (qy - cy) * ny + (qz - cz) * nz
 
-    def fit(self, py, pz, use, t, theta, errors, label):
+    def fit(self, py, pz, use, t, theta, errors, label, feet=None):
         """Rigid fits of all heads (those without an error) to the points ``use`` (K, n), from
-        the motions ``t`` (K, 2), ``theta`` (K,); returns the motions, the normal distances of
-        all points and the errors.  A head whose step is below ``_CANT_FIT_TOL`` stops."""
+        the motions ``t`` (K, 2), ``theta`` (K,) and the foot parameters ``feet`` (K, n; None:
+        search them); returns the motions, the normal distances of all points, the errors and
+        the feet.  A head whose step is below ``_CANT_FIT_TOL`` stops."""
         K, n = len(self.names), py.size
         t, theta, errors = t.copy(), theta.copy(), list(errors)
         active = np.array([e is None for e in errors])
-        feet = np.zeros((K, n))
-        cold = np.ones(K, dtype=bool)
+        cold = np.full(K, feet is None)
+        feet = np.zeros((K, n)) if feet is None else feet.copy()
+        reach = np.zeros(K)
+        extent = float(np.max(np.hypot(py, pz)))  # a rotation dθ moves a point by at most extent·dθ
         for _ in range(_FIT_MAXITER):
             rows = np.flatnonzero(active)
             if rows.size == 0:
@@ -1417,21 +1425,32 @@ class _Heads:
             c, sn = np.cos(theta[rows])[:, None], np.sin(theta[rows])[:, None]
             dy, dz = py[None, :] - t[rows, :1], pz[None, :] - t[rows, 1:]
             qy, qz = dy * c - dz * sn, dy * sn + dz * c  # _rot(-theta, P - t)
-            s, cy, cz, ny, nz, d = self.project(qy, qz, rows, feet[rows], cold[rows])
+            s, cy, cz, ny, nz, d = self.project(qy, qz, rows, feet[rows], cold[rows], reach[rows])
             feet[rows] = s
             cold[rows] = False
             inner = (s > 0.0) & (s < self.length[rows]) & use[rows]
             nmy, nmz = ny * c + nz * sn, -ny * sn + nz * c  # _rot(theta, n)
             cmy, cmz = cy * c + cz * sn + t[rows, :1], -cy * sn + cz * c + t[rows, 1:]
             J = np.stack((nmy, nmz, nmy * cmz - nmz * cmy), axis=-1)
+            # the least-squares steps of all heads from their normal equations (J well conditioned:
+            # cond(JᵀJ) = cond(J)², about 1e6 for a head); a rank-deficient J as in numpy's lstsq
+            Jw = J * inner[..., None]
+            A = np.einsum("kni,knj->kij", Jw, J)
+            b = np.einsum("kni,kn->ki", Jw, d)
+            ev = np.linalg.eigvalsh(A)
+            ok = ev[:, 0] > ev[:, -1] * (np.finfo(float).eps * n) ** 2
+            steps = np.zeros((rows.size, 3))
+            if ok.any():
+                steps[ok] = np.linalg.solve(A[ok], b[ok][..., None])[..., 0]
+            counts = inner.sum(axis=1)
             for m, k in enumerate(rows):
                 name = self.names[k]
-                if inner[m].sum() < 3:
+                if counts[m] < 3:
                     errors[k] = f"{label} vs {name}: the best fit moved the profiles apart (no overlapping points left)"
                     active[k] = False
                     continue
-                delta, _, rank, _ = np.linalg.lstsq(J[m][inner[m]], d[m][inner[m]], rcond=None)
-                if rank < 3:
+                delta = steps[m]
+                if not ok[m]:
                     errors[k] = f"{label} vs {name}: the profiles have too little shape in the overlap for a rigid fit"
                     active[k] = False
                     continue
@@ -1449,15 +1468,15 @@ class _Heads:
                     errors[k] = (f"{label} vs {name}: the fit turned the head by {math.degrees(theta[k]):+.0f}°, beyond "
                                  f"{_CANT_GIVE_UP_DEG:g}°")
                     active[k] = False
-                # a large step (Newton moves a foot by 8 x 0.04 mm at most): search afresh
-                cold[k] = step > 0.25
+                # how far the feet can move with this step: Newton may go as far
+                reach[k] = 2.0 * (math.hypot(delta[0], delta[1]) + extent * abs(dth))
         else:
             for k in np.flatnonzero(active):
                 errors[k] = f"{label} vs {self.names[k]}: the rigid fit did not converge in {_FIT_MAXITER} iterations"
         rows = np.arange(K)
         c, sn = np.cos(theta)[:, None], np.sin(theta)[:, None]
         dy, dz = py[None, :] - t[:, :1], pz[None, :] - t[:, 1:]
-        d = self.project(dy * c - dz * sn, dy * sn + dz * c, rows, feet)[5]
-        return t, theta, d, errors
+        feet, *_, d = self.project(dy * c - dz * sn, dy * sn + dz * c, rows, feet, cold, reach)
+        return t, theta, d, errors, feet
 
 
