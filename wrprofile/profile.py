@@ -600,8 +600,8 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
     third-derivative jumps; one banded Cholesky factorisation, LAPACK ``dpbtrf``); ``λ``
     is found as in Reinsch's algorithm (C. H. Reinsch, "Smoothing by spline functions",
     *Numer. Math.* 10, 1967, 177-183) by Newton's method on ``log R_n(log λ) = log S``,
-    safeguarded by bisection, with the slope of the whole residual
-    ``R'(λ) = 2 λ cᵀJᵀJ (BᵀB + λJᵀJ)⁻¹ JᵀJ c``: 4-6 solves.  The normal distances are
+    safeguarded by bisection, with the slope ``R_n'(λ)`` from ``dc/dλ = -(BᵀB + λJᵀJ)⁻¹ JᵀJ c``
+    (normals held): 4-7 solves.  The normal distances are
     what σ̂ (:func:`normal_noise_level`) measures: the chord-length parameter follows the
     tangential part of the noise.  Unlike FITPACK's knot search (``splprep`` with that
     condition took 10-40 ms and placed knot clusters whose wiggles made contact jumps on
@@ -655,15 +655,17 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
         tz = np.einsum("ij,ij->i", N2, d[idx2, 1])
         rn = (rz * ty - ry * tz) / np.hypot(ty, tz)
         Rn = float(rn @ rn)
-        R = float(ry @ ry + rz @ rz)
-        pc = _band_matvec(pb, c)
-        w, _ = lapack.dpbtrs(cf, pc, lower=0)
-        dR = 2.0 * lam * float(np.sum(pc * w))  # dR/dλ of the whole residual, the slope used for Rn
-        # f = log Rn - log S and (about) df/dlog10(λ)
-        return c, math.log(max(Rn, 1e-300)) - math.log(target), math.log(10.0) * lam * dR / max(R, 1e-300)
+        # dRn/dλ with the normals held: dc/dλ = -(BᵀB + λJᵀJ)⁻¹ JᵀJ c, one more banded solve
+        w, _ = lapack.dpbtrs(cf, _band_matvec(pb, c), lower=0)
+        wy = np.einsum("ij,ij->i", N, w[idx, 0])
+        wz = np.einsum("ij,ij->i", N, w[idx, 1])
+        dRn = -2.0 * float(rn @ ((wz * ty - wy * tz) / np.hypot(ty, tz)))
+        Rn = max(Rn, 1e-300)
+        # f = log Rn - log S and df/dlog10(λ) = ln 10 λ Rn'(λ) / Rn
+        return c, math.log(Rn) - math.log(target), math.log(10.0) * lam * dRn / Rn
 
-    # safeguarded Newton on f(log10 λ) = log R - log S: R grows with λ (f increasing); steps of
-    # at most 3 decades, bisection once the root is bracketed and a step leaves the bracket
+    # safeguarded Newton on f(log10 λ) = log Rn - log S (Rn grows with λ: f increasing); steps of at
+    # most 4 decades, bisection once the root is bracketed and a step leaves the bracket
     lo, hi = -14.0, 14.0
     bracketed_lo = bracketed_hi = False
     L = 0.0
@@ -675,8 +677,8 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
             lo, bracketed_lo = L, True
         else:
             hi, bracketed_hi = L, True
-        step = -f / df if df > 0 else (3.0 if f < 0 else -3.0)
-        new = L + min(max(step, -3.0), 3.0)
+        step = -f / df if df > 0 else (4.0 if f < 0 else -4.0)
+        new = L + min(max(step, -4.0), 4.0)
         if not (lo < new < hi):
             new = 0.5 * (lo + hi) if (bracketed_lo and bracketed_hi) else min(max(new, lo), hi)
         if new == L:
@@ -693,9 +695,9 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
 #: the noise, and tan γe(3 mm) of noisy S1002 copies on 60E1 spreads by 0.010-0.013 over 10
 #: seeds instead of 0.004-0.005 (``docs/measured.md`` §3).
 DISCREPANCY_TAU = 1.1
-#: Relative tolerance on the residual sum of squares of the noise-level fit (0.2 %: the rms
-#: residual within 0.1 % of the noise) [-].
-_NOISE_FIT_RTOL = 2e-3
+#: Tolerance on ``log Rn - log S`` of the noise-level fit (1 %: the rms residual within 0.5 % of
+#: ``τ σ̂``, far inside the uncertainty of σ̂) [-].
+_NOISE_FIT_RTOL = 1e-2
 
 
 def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3):
