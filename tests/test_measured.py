@@ -357,3 +357,55 @@ def test_noisy_copy_of_an_export_that_kept_its_header_is_smoothed(tmp_path):
     p = read_profile(noisy)
     assert not p.analytic and any("read as measured" in s for s in p.provenance.steps)
     assert 0.007 < p.noise_mm < 0.013
+
+
+# ---------------------------------------------------------------------------- round 2: what is printed and recorded
+def test_noise_level_fit_meets_its_condition_on_the_normal_distances(tmp_path):
+    """The normal distances of the points have the rms τ σ̂ (to 0.5 %), whatever the spacing."""
+    from wrprofile.profile import noise_level_fit
+
+    for n in (400, 800, 1535):
+        p = read_profile(_noisy_file(tmp_path, 0.01, 3, n=n))
+        info = p.smoothing_info
+        assert info["residual_rms_mm"] == pytest.approx(DISCREPANCY_TAU * p.noise_mm, rel=5e-3), n
+        assert info["knots"] == p.n_points - 4
+    # exact data on a circle: the fit is within the tiny noise of the rounding
+    t = np.linspace(-1.0, 1.0, 300)
+    y, z = np.round(50.0 * np.sin(t), 4), np.round(50.0 - 50.0 * np.cos(t), 4)
+    s = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))))
+    sy, sz, S, lam = noise_level_fit(s, y, z, 3e-5)
+    assert S == pytest.approx(300 * (DISCREPANCY_TAU * 3e-5) ** 2) and lam > 0
+    u = np.linspace(0.0, s[-1], 3000)
+    r = np.abs(np.hypot(sy(u), 50.0 - sz(u)) - 50.0)  # distance of the curve from the circle
+    # the rounding to 1e-4 mm is the only error of the data: within 0.01 µm over the middle 60 %, 0.19 µm at the ends
+    assert r[600:-600].max() < 1e-5 and r.max() < 3e-4
+
+
+def test_pair_commands_print_and_record_the_smoothing(tmp_path, capsys):
+    import json
+
+    from wrprofile.cli import main
+
+    f = _noisy_file(tmp_path, 0.01, 0)
+    assert main(["conicity", "--wheel", str(f), "--amplitudes=2:3:1", "--json"]) == 0
+    out, err = capsys.readouterr()
+    line = next(ln for ln in err.splitlines() if f.name in ln)
+    assert "wheels" in line and "smoothed at the noise level, S = " in line and "residual rms" in line
+    assert "estimated noise 0.00" in line
+    rec = json.loads(out)["setup"]["smoothing"]
+    assert set(rec) == {"wheel_left", "wheel_right"} and rec["wheel_left"]["method"] == "noise-level"
+    assert rec["wheel_left"]["noise_mm"] == pytest.approx(0.01, rel=0.2)
+    assert "smoothing" not in Setup.default().describe()  # standard profiles: nothing to record
+
+
+def test_ambiguous_cant_warning_gives_both_conicities(shared_data, capsys):
+    from wrprofile.cli import main
+
+    rail = shared_data / "contact" / "avg_HR.BAN"
+    assert main(["conicity", "--rail", str(rail), "--amplitudes=2:3:1"]) == 0
+    warning = [ln for ln in capsys.readouterr().err.splitlines() if "ambiguous cant" in ln]
+    assert len(warning) == 1
+    w = warning[0]
+    # S1002 on avg_HR.BAN: 0.030 read as inclined, 0.016 upright (the issue's 0.031 / 0.016)
+    assert "tan γe at the reference amplitude 3 mm: 0.030 if already inclined, 0.016 if upright" in w
+    assert w.endswith("give --rail-inclined or --rail-upright to decide")
