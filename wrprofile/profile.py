@@ -21,13 +21,13 @@ fold-backs (a flange back that overhangs) are allowed.  Its two coordinate funct
 
 * interpolating cubic splines for analytic (standard) profiles, which are sampled
   densely from their exact definition; and
-* a parametric cubic smoothing spline for measured profiles, fitted in one compiled
-  FITPACK call (``scipy.interpolate.splprep``, Dierckx's ``parcur``) with the smoothing
-  condition at the **noise level** (the discrepancy principle): the sum of squared
-  distances between the points and the curve equals ``m σ̂²``, with σ̂ =
+* a parametric cubic smoothing spline for measured profiles at the **noise level** (the
+  discrepancy principle, :func:`noise_level_fit`): a knot at every point, the least
+  third-derivative jumps (Dierckx's smoothness measure) such that the squared normal
+  distances between the points and the curve sum to ``m (τ σ̂)²``, with σ̂ =
   :attr:`Profile.noise_mm` the normal measurement noise estimated robustly from the points
-  themselves (:func:`normal_noise_level`); clean data (noise below ``EXACT_NOISE`` = 1e-9
-  mm) are interpolated.
+  themselves (:func:`normal_noise_level`) and τ = ``DISCREPANCY_TAU`` = 1.1; clean data
+  (noise below ``EXACT_NOISE`` = 1e-9 mm) are interpolated.
   Generalised cross-validation (``smoothing="gcv"``) and a fixed ``lam`` of
   ``scipy.interpolate.make_smoothing_spline`` are options.
   The strength, the residual and the noise are reported (``smoothing_description``,
@@ -154,8 +154,8 @@ class Profile(Display):
     smoothing : float, "gcv" or None
         Smoothing-spline parameter ``lam`` of ``make_smoothing_spline`` for both
         coordinate functions.  ``None`` (default) fits measured data at their noise
-        level (FITPACK smoothing condition: the squared distances between points and
-        curve sum to ``m σ̂²``, σ̂ = :attr:`noise_mm`) and interpolates analytic
+        level (:func:`noise_level_fit`: the squared normal distances between points and
+        curve sum to ``m (τ σ̂)²``, σ̂ = :attr:`noise_mm`, τ = 1.1) and interpolates analytic
         profiles; ``"gcv"`` uses generalised cross-validation; ``0`` interpolates.
     analytic : bool
         True for points sampled from an exact definition (standards); such profiles
@@ -290,10 +290,11 @@ class Profile(Display):
         """How the curve was made, as plain values (for reports, JSON and fleet rows).
 
         Keys: ``method`` (``"analytic"``, ``"interpolation"``, ``"noise-level"``, ``"gcv"``,
-        ``"lam"``), ``strength`` (FITPACK's smoothing condition ``s`` [mm²] for the
+        ``"lam"``), ``strength`` (the smoothing condition ``S = m (τ σ̂)²`` [mm²] for the
         noise-level fit, ``lam`` otherwise, None when interpolating), ``knots`` (interior
-        knots of the spline pair, noise-level fit only), ``residual_rms_mm``,
-        ``residual_max_mm`` and ``noise_mm`` (:attr:`noise_mm`).
+        knots of the spline pair, noise-level fit only), ``residual_rms_mm`` and
+        ``residual_max_mm`` (normal distances of the points from the curve) and ``noise_mm``
+        (:attr:`noise_mm`).
         """
         rms, mx, method, strength, knots = self._splines[2]
         return {"method": method, "strength": strength, "knots": knots, "residual_rms_mm": rms,
@@ -332,9 +333,9 @@ class Profile(Display):
                    "are exact")
             return f"interpolating cubic spline in arc length ({how})"
         if info["method"] == "noise-level":
-            how = (f"at the noise level (discrepancy principle): residual sum of squares S = m·noise² = "
-                   f"{info['strength']:.4g} mm² for the estimated noise {self.noise_mm:.4f} mm, least third-derivative "
-                   f"jumps, a knot at every point")
+            how = (f"at the noise level (discrepancy principle): normal distances with the sum of squares "
+                   f"S = m·({DISCREPANCY_TAU:g}·noise)² = {info['strength']:.4g} mm² for the estimated noise "
+                   f"{self.noise_mm:.4f} mm, least third-derivative jumps, a knot at every point")
         elif info["method"] == "gcv":
             how = "strength chosen by generalised cross-validation"
         else:

@@ -52,7 +52,7 @@ def add_read_arguments(parser: argparse.ArgumentParser, *, format_flags: tuple[s
     g.add_argument("--no-align", action="store_true",
                    help="keep the file's origin (no flange-back / tread / rail-top alignment)")
     g.add_argument("--smoothing", type=_smoothing, metavar="LAM",
-                   help="'auto' (default for measured data: at the estimated noise level, one FITPACK fit), 'gcv', "
+                   help="'auto' (default for measured data: at the estimated noise level, docs/measured.md), 'gcv', "
                         "or a smoothing-spline lam, 0 to interpolate (a SIMPACK file's approx.smooth = 0 interpolates)")
     g.add_argument("--part", type=int, metavar="N", help="part N of a multi-part .mpt file (default 1)")
     g.add_argument("--drop-duplicates", action="store_true", help="drop repeated points instead of failing")
