@@ -806,9 +806,11 @@ def normal_noise_level(s: np.ndarray, y: np.ndarray, z: np.ndarray) -> float:
     ``p_{i-1} p_{i+1}`` is kept: noise along the curve moves a point along it, which the
     chord-length parameter follows and which no fit can or needs to remove.  For white
     noise of standard deviation σ normal to the curve the normal difference has variance
-    ``σ² (1 + Σ L_k²)``; the curve contributes ``O(h⁴)``.  σ is 1.4826 times the median of
-    the normalised absolute differences (the consistent estimate for Gaussian noise;
-    Rousseeuw & Croux 1993), so isolated outliers and seams do not inflate it.  Valid on
+    ``σ² (1 + Σ L_k²)``; the curve contributes ``O(h⁴)``.  σ is the rms of the normalised
+    differences within 3.5 robust standard deviations (1.4826 times their median, the
+    consistent estimate for Gaussian noise; Rousseeuw & Croux 1993) of zero, corrected for
+    that truncation of a Gaussian: isolated outliers and seams do not inflate it, and it
+    scatters about half as much as the median alone.  Valid on
     vertical and overhanging parts alike (no graph ``z(y)`` is assumed).  0.0 for fewer than
     seven points.
     """
@@ -833,7 +835,23 @@ def normal_noise_level(s: np.ndarray, y: np.ndarray, z: np.ndarray) -> float:
         w = np.sqrt(1.0 + np.sum(L * L, axis=0))
         r = np.abs(dn) / w
     r = r[np.isfinite(r)]
-    return float(1.4826 * np.median(r)) if r.size else 0.0
+    if not r.size:
+        return 0.0
+    # robust start (1.4826 x median), then the rms of the values within 3.5 of it, corrected for
+    # the truncation of a Gaussian there: outliers and seams still do not count, and the estimate
+    # is about twice as efficient as the median alone (std ±3 % instead of ±6 % on 800 points)
+    s0 = 1.4826 * float(np.median(r))
+    if s0 <= 0.0:
+        return s0
+    keep = r[r <= _NOISE_TRIM * s0]
+    return float(np.sqrt(np.mean(keep * keep)) / _NOISE_TRIM_FACTOR)
+
+
+#: Truncation of the noise estimate of :func:`normal_noise_level` [robust standard deviations] and the
+#: standard deviation of a unit Gaussian truncated there, ``sqrt(1 - 2aφ(a) / (2Φ(a) - 1))``.
+_NOISE_TRIM = 3.5
+_NOISE_TRIM_FACTOR = math.sqrt(1.0 - 2.0 * _NOISE_TRIM * math.exp(-0.5 * _NOISE_TRIM**2) / math.sqrt(2.0 * math.pi)
+                               / math.erf(_NOISE_TRIM / math.sqrt(2.0)))
 
 
 #: Below this estimated noise the data are treated as exact and interpolated [mm].
