@@ -78,7 +78,8 @@ def test_profile_export_canonical_csv(capsys, tmp_path, shared_data):
     d = _json(capsys, ["profile", str(src), "--json", "--export", str(out)])
     assert d["export"] == str(out)
     text = out.read_text()
-    assert text.startswith("# profile: MBench_UIC60_v3") and "\ny_mm,z_mm\n" in text
+    assert text.startswith("y_mm,z_mm\n")  # plain CSV; the metadata in rail.csv.json
+    assert json.loads((tmp_path / "rail.csv.json").read_text())["profile"] == "MBench_UIC60_v3"
     back = read_profile(out)
     orig = read_profile(src)
     assert np.abs(back.y - orig.y).max() < 1e-6 and np.abs(back.z - orig.z).max() < 1e-6

@@ -70,7 +70,7 @@ def test_issue_8_noisy_export_reads_back(tmp_path):
     # issue 8: the export with 0.01 mm gauge noise in both coordinates reads (it did not: 0 of 10 copies)
     src = write_profile(standard_profile("S1002"), tmp_path / "s.csv")
     lines = src.read_text().splitlines()
-    head = [ln for ln in lines if ln.startswith("#") and not ln.startswith(("# analytic", "# smoothing"))]
+    head = []  # the metadata is in the sidecar s.csv.json, not copied
     pts = np.array([ln.split(",") for ln in lines if ln[:1] not in ("#", "y")], dtype=float)
     for seed in range(10):
         rng = np.random.default_rng(seed)
@@ -87,16 +87,67 @@ def test_round_trip_measured(tmp_path, measured, which, exts):
         assert _round_trip(measured[which], tmp_path / f"m{ext}") <= 1e-6, ext
 
 
-def test_canonical_csv_header_layout_matches_the_standards(tmp_path):
+def test_canonical_csv_is_plain_with_the_metadata_in_the_sidecar(tmp_path):
+    import json
+
+    import pandas as pd
+
     f = write_profile(standard_profile("S1002"), tmp_path / "s.csv")
     lines = f.read_text().splitlines()
-    head = [ln for ln in lines if ln.startswith("#")]
-    assert all(": " in ln for ln in head)
-    keys = [ln[2:].split(":")[0] for ln in head]
-    for k in ("profile", "kind", "side", "source", "convention", "origin", "units", "inclination"):
-        assert k in keys
-    assert lines[len(head)] == "y_mm,z_mm"
-    assert "+y field side, +z down" in f.read_text()
+    assert lines[0] == "y_mm,z_mm" and not any(ln.startswith("#") for ln in lines)
+    df = pd.read_csv(f)  # bare
+    assert list(df.columns) == ["y_mm", "z_mm"]
+    meta = json.loads((tmp_path / "s.csv.json").read_text())
+    for k in ("profile", "kind", "side", "source", "convention", "origin", "units", "inclination", "steps"):
+        assert k in meta
+    assert meta["table"] == "wrprofile profile" and meta["convention"] == "+y field side, +z down"
+    assert meta["analytic"] is True and meta["wrprofile_version"]
+
+
+def test_the_reader_takes_the_facts_from_the_sidecar(tmp_path):
+    """Side, kind, analytic flag and units come from PATH.json; without it the same points are measured."""
+    from wrprofile.io import read_profile
+
+    p = standard_profile("60E1", side="left")
+    f = write_profile(p, tmp_path / "r.csv")
+    back = read_profile(f)
+    assert back.side == "left" and back.kind == "rail" and back.analytic
+    assert any("sidecar r.csv.json" in s for s in back.provenance.steps)
+    assert any(s.startswith("(recorded in the sidecar)") for s in back.provenance.steps)
+    (tmp_path / "r.csv.json").unlink()
+    bare = read_profile(f)
+    assert bare.side == "right" and not bare.analytic
+
+
+def test_the_sidecar_of_another_table_is_ignored_and_a_broken_one_named(tmp_path):
+    from wrprofile.io import read_profile
+
+    f = write_profile(standard_profile("60E1"), tmp_path / "r.csv", spacing=0)
+    side = tmp_path / "r.csv.json"
+    side.write_text('{"table": "wrprofile contact table", "side": "left"}')
+    assert read_profile(f).side == "right"
+    side.write_text("{not json")
+    with pytest.raises(ProfileFormatError, match="r.csv.json: the sidecar of r.csv cannot be read"):
+        read_profile(f)
+
+
+def test_the_version_1_layout_with_hash_lines_is_still_read(tmp_path):
+    from wrprofile.io import read_profile
+
+    p = standard_profile("S1002").resample(EXPORT_SPACING)
+    f = tmp_path / "old.csv"
+    f.write_text("# profile: old\n# kind: wheel\n# side: left\n# analytic: true\ny_mm,z_mm\n"
+                 + "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(p.y, p.z)))
+    back = read_profile(f)
+    assert back.name == "old" and back.side == "left" and back.analytic
+    assert np.abs(back.z - p.z).max() < 1e-6
+
+
+def test_no_sidecar_beside_a_device(capsys):
+    from pathlib import Path
+
+    write_profile(standard_profile("S1002"), "/dev/null", fmt="csv")
+    assert not Path("/dev/null.json").exists()
 
 
 def test_miniprof_writer_conventions(tmp_path):
@@ -151,15 +202,15 @@ def test_write_is_atomic(tmp_path):
         write_profile(standard_profile("S1002"), target, fmt="nope")
     assert target.read_text() == "old content\n"  # untouched by a failed write
     write_profile(standard_profile("S1002"), target)
-    assert target.read_text().startswith("# profile: S1002")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]  # no temporary file left
+    assert target.read_text().startswith("y_mm,z_mm\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv", "s.csv.json"]  # no temporary file left
 
 
 @pytest.mark.parametrize("ext", WHEEL_EXT)
 def test_review_11_side_survives_every_writer(tmp_path, shared_data, ext):
     """Review defect 11: ``convert left-wheel-v1-pre-dry.whl x.prw`` read back as a right wheel, no step.
 
-    The side is written where the format has a place (CSV header, MiniProf Side=) and as a
+    The side is written where the format has a place (CSV sidecar, MiniProf Side=) and as a
     comment line where it has none (SIMPACK '! side:', KPF '# side:'), and read back.
     """
     left = read_profile(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")

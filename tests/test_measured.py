@@ -312,6 +312,7 @@ def test_noisy_copy_of_an_export_that_kept_its_header_is_smoothed(tmp_path):
         out.append(f"{y + rng.normal(0, 0.01):.6f},{z + rng.normal(0, 0.01):.6f}")
     noisy = tmp_path / "noisy.csv"
     noisy.write_text("\n".join(out) + "\n")
+    (tmp_path / "noisy.csv.json").write_text((tmp_path / "s.csv.json").read_text())  # the sidecar kept
     p = read_profile(noisy)
     assert not p.analytic and any("read as measured" in s for s in p.provenance.steps)
     assert 0.007 < p.noise_mm < 0.013

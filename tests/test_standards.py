@@ -6,6 +6,7 @@ docstring); tolerances follow the number of digits printed there.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -252,10 +253,16 @@ def _shipped_text(name: str) -> str:
     return resource_text("profiles", st.csv_filename(name))
 
 
+def _shipped_sidecar(name: str) -> str:
+    return resource_text("profiles", st.sidecar_filename(name))
+
+
 @pytest.mark.parametrize("name", st.STANDARD_NAMES)
 def test_shipped_csv_equals_exact_definition(name):
     """The CSVs in the installed package equal the definition to 1e-6 mm (10 decimals written)."""
-    header, y, z = st.parse_csv(_shipped_text(name), label=name)
+    lines, y, z = st.parse_csv(_shipped_text(name), label=name)
+    assert lines == {}  # plain CSV: the metadata is in the sidecar
+    header = st.parse_sidecar(_shipped_sidecar(name), label=name)
     exact = st.standard_profile_exact(name)
     assert y.size == exact.n_points
     assert np.max(np.abs(y - exact.y)) <= 1e-6 and np.max(np.abs(z - exact.z)) <= 1e-6
@@ -275,15 +282,27 @@ def test_shipped_csv_equals_exact_definition(name):
 def test_shipped_csv_is_what_the_generator_writes(name):
     """tools/generate_profiles.py --check in test form: regenerate after changing the definitions."""
     assert _shipped_text(name) == st.generated_csv(name)
+    assert _shipped_sidecar(name) == st.generated_sidecar(name)
 
 
-def test_csv_layout_is_header_columns_rows():
+def test_csv_layout_is_columns_rows_and_a_sidecar():
+    import pandas as pd
+
     text = _shipped_text("60E1")
     lines = text.splitlines()
-    k = next(i for i, line in enumerate(lines) if not line.startswith("# "))
-    assert all(": " in line for line in lines[:k])
-    assert lines[k] == "y_mm,z_mm"
-    assert all(len(v.split(".")[1]) >= 9 for v in lines[k + 1].split(","))
+    assert lines[0] == "y_mm,z_mm" and not any(line.startswith("#") for line in lines)
+    assert all(len(v.split(".")[1]) >= 9 for v in lines[1].split(","))
+    df = pd.read_csv(resource_file("profiles", st.csv_filename("60E1")))  # bare
+    assert list(df.columns) == ["y_mm", "z_mm"] and len(df) == st.standard_profile("60E1").n_points
+    meta = json.loads(_shipped_sidecar("60E1"))
+    assert meta["table"] == "wrprofile profile" and meta["analytic"] is True and meta["kind"] == "rail"
+
+
+def test_parse_csv_reads_the_version_1_layout_with_hash_lines():
+    header, y, z = st.parse_csv("# profile: x\n# kind: rail\ny_mm,z_mm\n1,2\n3,4\n", label="old.csv")
+    assert header == {"profile": "x", "kind": "rail"} and list(y) == [1.0, 3.0] and list(z) == [2.0, 4.0]
+    with pytest.raises(ProfileFormatError, match="not a profile sidecar"):
+        st.parse_sidecar('{"table": "wrprofile contact table"}', label="x.csv.json")
 
 
 def test_parse_csv_rejects_bad_files():
@@ -367,6 +386,7 @@ def test_shipped_files_are_package_data():
     """Every CSV is in the top-level profiles/ (shipped as wrprofile.profiles; the install test reads it)."""
     files = {f.name for f in resource_file("profiles", "").iterdir()}
     assert {st.csv_filename(n) for n in st.STANDARD_NAMES} <= files
+    assert {st.sidecar_filename(n) for n in st.STANDARD_NAMES} <= files
     assert st.csv_filename("UIC60-21/52") == "UIC60-21-52.csv"
 
 

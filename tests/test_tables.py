@@ -11,7 +11,7 @@ import pytest
 from wrprofile.cli import main
 from wrprofile.tables import read_metadata, read_table, sidecar_path, write_table
 
-#: Every table the CLI writes with -o (the fleet command and profile exports are other formats).
+#: Every table the CLI writes with -o (the fleet table is tested in test_batch.py).
 CLI_TABLES = {
     "contact": (["contact", "--y=-3:3:0.5"], "delta_r_mm", "wrprofile contact table"),
     "conicity": (["conicity", "--y=-6:6:0.25", "--amplitudes=1:4:0.5"], "tan_gamma_e", "wrprofile conicity function"),
@@ -51,6 +51,40 @@ def test_every_cli_csv_loads_with_a_bare_read_csv_and_has_a_sidecar(name, tmp_pa
         setup = meta.get("setup") or {}
         assert setup.get("wheel_right") == "S1002" and setup.get("rail_right") == "60E1"
     assert read_table(out).attrs == meta
+
+
+@pytest.mark.parametrize("how", ["convert", "export"])
+@pytest.mark.parametrize("spec,kind,side", [("S1002", "wheel", "left"), ("60E1", "rail", "right")])
+def test_every_profile_csv_loads_with_a_bare_read_csv_and_has_a_sidecar(how, spec, kind, side, tmp_path, capsys):
+    """``convert --format csv`` and ``profile --export``: plain y_mm,z_mm; kind, side, analytic flag in PATH.json."""
+    from wrprofile.io import read_profile
+
+    out = tmp_path / "p.csv"
+    if how == "convert":
+        argv = ["convert", spec, str(out), "--format", "csv", "--side", side, "--quiet"]
+    else:
+        argv = ["profile", spec, "--side", side, "--export", str(out), "--json"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    df = pd.read_csv(out)  # bare
+    assert list(df.columns) == ["y_mm", "z_mm"] and len(df) > 500
+    meta = json.loads(sidecar_path(out).read_text())
+    assert meta["table"] == "wrprofile profile" and meta["wrprofile_version"]
+    assert (meta["kind"], meta["side"], meta["units"], meta["analytic"]) == (kind, side, "mm", True)
+    back = read_profile(out)  # the reader finds the sidecar's facts
+    assert (back.kind, back.side, back.analytic) == (kind, side, True)
+    np.testing.assert_allclose(back.y, df["y_mm"], atol=1e-9)
+
+
+def test_shipped_standard_profiles_load_with_a_bare_read_csv():
+    from wrprofile._resources import resource_file
+    from wrprofile.standards import STANDARD_NAMES, csv_filename, standard_profile
+
+    for name in STANDARD_NAMES:
+        f = resource_file("profiles", csv_filename(name))
+        df = pd.read_csv(f)
+        assert list(df.columns) == ["y_mm", "z_mm"] and len(df) == standard_profile(name).n_points
+        assert json.loads(sidecar_path(f).read_text())["profile"] == name
 
 
 def test_conicity_tables_of_two_pairs_are_told_apart(tmp_path, capsys):

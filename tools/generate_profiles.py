@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Write the shipped standard profiles ``profiles/<name>.csv`` (top level of the repository).
+"""Write the shipped standard profiles ``profiles/<name>.csv`` and their sidecars ``<name>.csv.json``.
 
 Each file is the exact definition of :mod:`wrprofile.standards` sampled by
 :func:`wrprofile.standards.standard_profile_exact` (joint and tangency points exactly,
 arc-length spacing <= 0.05 mm), in the canonical CSV layout of ``docs/standards.md``:
-``# key: value`` header lines, the column line ``y_mm,z_mm``, then one row per point
-with 12 decimals.
+the column line ``y_mm,z_mm``, then one row per point with 12 decimals (a plain CSV:
+``pandas.read_csv`` loads it); the metadata (kind, side, source, convention, origin,
+units, generator) is in the JSON sidecar beside it.
 
 Usage::
 
@@ -22,7 +23,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from wrprofile.standards import STANDARD_NAMES, csv_filename, generated_csv
+from wrprofile.standards import STANDARD_NAMES, csv_filename, generated_csv, generated_sidecar, sidecar_filename
 
 OUT = Path(__file__).resolve().parents[1] / "profiles"  # top level; shipped as the package wrprofile.profiles
 
@@ -34,18 +35,17 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     stale = []
     for name in STANDARD_NAMES:
-        path = args.out / csv_filename(name)
-        text = generated_csv(name)
-        if args.check:
-            if not path.is_file() or path.read_text(encoding="utf-8") != text:
-                stale.append(path.name)
-            continue
-        args.out.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".csv.tmp")
-        tmp.write_text(text, encoding="utf-8", newline="\n")
-        tmp.replace(path)
-        rows = sum(1 for line in text.splitlines() if line[:1] not in ("#", "y"))
-        print(f"wrote {path} ({rows} points)")
+        for fname, text in ((csv_filename(name), generated_csv(name)), (sidecar_filename(name), generated_sidecar(name))):
+            path = args.out / fname
+            if args.check:
+                if not path.is_file() or path.read_text(encoding="utf-8") != text:
+                    stale.append(path.name)
+                continue
+            args.out.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(path.name + ".tmp")
+            tmp.write_text(text, encoding="utf-8", newline="\n")
+            tmp.replace(path)
+            print(f"wrote {path}")
     if stale:
         print("out of date: " + ", ".join(stale) + " (run tools/generate_profiles.py)", file=sys.stderr)
         return 1

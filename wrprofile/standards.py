@@ -36,6 +36,7 @@ rails 46 kg/m and above (rail head geometry as implemented by rohrbecka/EN13674)
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from functools import cache, cached_property
@@ -76,14 +77,19 @@ __all__ = [
     "standard_profile",
     "canonical_name",
     "csv_filename",
-    "csv_header",
     "format_csv",
     "generated_csv",
+    "generated_sidecar",
+    "sidecar_filename",
+    "sidecar_text",
     "parse_csv",
+    "parse_sidecar",
+    "PROFILE_TABLE",
 ]
 
-#: Version of the generator written into the CSV headers; bump when the sampling changes.
-GENERATOR_VERSION = "1"
+#: Version of the generator written into the sidecars; bump when the sampling or the layout changes
+#: (2: plain CSV + JSON sidecar; 1 had `# key: value` lines in the CSV).
+GENERATOR_VERSION = "2"
 #: Largest arc-length distance between consecutive generated points [mm].  At this
 #: spacing the interpolating spline of :class:`~wrprofile.profile.Profile` reproduces
 #: ``z(y)`` of the definition to 1e-6 mm and the curvature of the arcs to 1e-4
@@ -901,30 +907,48 @@ def _check_side(side: str) -> None:
 
 
 # ---------------------------------------------------------------------------- CSV
-def csv_header(items: list[tuple[str, str]]) -> str:
-    """``# key: value`` header lines and the column line of the canonical CSV."""
-    return "".join(f"# {k}: {v}\n" for k, v in items) + CSV_COLUMNS + "\n"
+#: The ``table`` value of a profile's sidecar (the same as ``wrprofile.io.csvfmt.PROFILE_TABLE``).
+PROFILE_TABLE = "wrprofile profile"
 
 
-def format_csv(profile: Profile, items: list[tuple[str, str]]) -> str:
-    """The canonical CSV text of ``profile`` (12 decimals, exact to 5e-13 mm)."""
+def format_csv(profile: Profile) -> str:
+    """The canonical CSV text of ``profile``: the column line and the rows (12 decimals, exact
+    to 5e-13 mm), nothing else, so ``pandas.read_csv`` loads it as it is."""
     rows = "".join(f"{a:.12f},{b:.12f}\n" for a, b in zip(profile.y, profile.z))
-    return csv_header(items) + rows
+    return CSV_COLUMNS + "\n" + rows
+
+
+def sidecar_text(items: list[tuple[str, str]]) -> str:
+    """The JSON sidecar ``<name>.csv.json`` of a shipped profile: ``table`` and the header items."""
+    meta = {"table": PROFILE_TABLE, **dict(items), "analytic": True}
+    return json.dumps(meta, indent=1, ensure_ascii=False) + "\n"
 
 
 def generated_csv(name: str) -> str:
-    """The CSV text the generator writes for a standard profile."""
+    """The CSV text the generator writes for a standard profile (its metadata: :func:`generated_sidecar`)."""
+    return format_csv(standard_profile_exact(name))
+
+
+def generated_sidecar(name: str) -> str:
+    """The sidecar text the generator writes beside :func:`generated_csv`."""
     p = standard_profile_exact(name)
-    return format_csv(p, _header_items(p.name, DEFAULT_SPACING, p.n_points))
+    return sidecar_text(_header_items(p.name, DEFAULT_SPACING, p.n_points))
+
+
+def sidecar_filename(name: str) -> str:
+    """File name of the shipped sidecar of a standard profile (``60E1.csv.json``)."""
+    return csv_filename(name) + ".json"
 
 
 def parse_csv(text: str, *, label: str = "<csv>") -> tuple[dict[str, str], np.ndarray, np.ndarray]:
-    """Parse a canonical CSV: ``# key: value`` lines, ``y_mm,z_mm``, rows.
+    """Parse a canonical CSV: the column line ``y_mm,z_mm`` and rows, after optional
+    ``# key: value`` lines (the layout of the generator's version 1 files).
 
     Returns
     -------
     header : dict
-        Header values by key.
+        Header values by key from the ``#`` lines ({} for a plain CSV: the metadata is in
+        its sidecar).
     y, z : numpy.ndarray
         Coordinates [mm].
 
@@ -951,6 +975,19 @@ def parse_csv(text: str, *, label: str = "<csv>") -> tuple[dict[str, str], np.nd
     return header, data[:, 0].copy(), data[:, 1].copy()
 
 
+def parse_sidecar(text: str, *, label: str = "<sidecar>") -> dict[str, str]:
+    """The header items of a shipped profile's sidecar (JSON) as ``{key: text}``."""
+    try:
+        meta = json.loads(text)
+    except ValueError as exc:
+        raise ProfileFormatError(f"{label}: not valid JSON ({exc}); regenerate it with tools/generate_profiles.py") \
+            from None
+    if not isinstance(meta, dict) or meta.get("table") != PROFILE_TABLE:
+        raise ProfileFormatError(f"{label}: not a profile sidecar (no \"table\": \"{PROFILE_TABLE}\"); regenerate it "
+                                 "with tools/generate_profiles.py")
+    return {str(k): str(v) for k, v in meta.items() if k != "table"}
+
+
 @cache
 def _load(n: str, side: str, requested_alias: str | None) -> Profile:
     if side != "right":  # same points and curve (the spline fit is shared)
@@ -964,6 +1001,12 @@ def _load(n: str, side: str, requested_alias: str | None) -> Profile:
             "regenerate it with tools/generate_profiles.py and reinstall"
         ) from None
     header, y, z = parse_csv(text, label=f"profiles/{fname}")
+    try:
+        side_text = resource_text("profiles", sidecar_filename(n))
+    except FileNotFoundError:
+        side_text = None
+    if side_text is not None:
+        header = {**parse_sidecar(side_text, label=f"profiles/{sidecar_filename(n)}"), **header}
     steps = [f"loaded from the shipped standard profiles profiles/{fname} ({header.get('generator', '?')})"]
     if requested_alias is not None:
         steps.insert(0, _alias_step(requested_alias, n))

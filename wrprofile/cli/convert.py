@@ -3,7 +3,8 @@
 The input is read exactly as ``wrprofile profile`` reads it (same options: detection,
 conversion to the canonical frame, alignment); the output format comes from
 ``--format`` or OUT's extension (``.csv``, ``.prw``/``.prr``, ``.wheel``/``.rail``,
-``.whl``/``.ban``).  The steps applied are printed.  OUT equal to IN (also through a
+``.whl``/``.ban``).  A CSV is plain (``pandas.read_csv`` loads it) with its metadata in the
+sidecar ``OUT.json``.  The steps applied are printed.  OUT equal to IN (also through a
 link) is refused: the conversion would replace the measurement.
 """
 
@@ -22,7 +23,7 @@ def register(sub) -> None:
         "convert",
         help="convert a profile file (or standard name) to canonical CSV, SIMPACK, GENSYS KPF or MiniProf",
         description="Read a profile (any supported format, conventions detected and converted, aligned) and write "
-                    "it as canonical CSV, SIMPACK (.prw/.prr), GENSYS KPF (.wheel/.rail) or MiniProf keyword layout "
+                    "it as canonical CSV (plain y_mm,z_mm; the metadata in the sidecar OUT.json), SIMPACK (.prw/.prr), GENSYS KPF (.wheel/.rail) or MiniProf keyword layout "
                     "(.whl/.ban). The output is written atomically; OUT must not be IN.",
     )
     p.add_argument("input", metavar="IN", help="input profile file or standard profile name")
@@ -50,7 +51,11 @@ def run(args) -> int:
         return 2
     profile = load_profile(args.input, kind=args.kind, side=args.side, **read_options(args))
     path = write_profile(profile, args.output, fmt=args.format)
-    print(f"{args.input} -> {path}: {profile.kind} {profile.name} ({profile.side}), {profile.n_points} points")
+    from wrprofile.tables import sidecar_path
+
+    side = sidecar_path(path)
+    meta = f"; metadata in {side}" if side.is_file() and (args.format or path.suffix.lower().lstrip(".")) == "csv" else ""
+    print(f"{args.input} -> {path}: {profile.kind} {profile.name} ({profile.side}), {profile.n_points} points{meta}")
     if not args.quiet:
         for s in profile.provenance.steps:
             print(f"  - {s}")

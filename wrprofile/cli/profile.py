@@ -6,7 +6,7 @@ alignment — the provenance steps), the smoothing, the lateral range and the me
 gauge point, highest point).  Warnings (a wheel's lateral reference that is probably wrong,
 :func:`wrprofile.convention.lateral_reference_warning`) go to stderr, one line each, and
 into the ``warnings`` list of the JSON.  ``--json`` prints one JSON object.  ``--export OUT.csv``
-writes the canonical CSV (``# key: value`` header, ``y_mm,z_mm``).
+writes the canonical CSV (plain ``y_mm,z_mm``; the metadata in the sidecar ``OUT.csv.json``).
 """
 
 from __future__ import annotations
@@ -197,7 +197,7 @@ def register(sub) -> None:
     )
     p.add_argument("profile", metavar="FILE_OR_NAME", help="profile file or standard profile name")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--export", metavar="OUT.csv", help="write the canonical CSV (y_mm,z_mm with '# key: value' header)")
+    p.add_argument("--export", metavar="OUT.csv", help="write the canonical CSV (plain y_mm,z_mm; the metadata in the sidecar OUT.csv.json)")
     p.add_argument("--plot", metavar="OUT.png",
                    help="save a figure of the profile: raw points against the smooth curve, with its measures drawn "
                         "(Sh, Sd, qR for a wheel; width 14 mm below the top, gauge point for a rail)")

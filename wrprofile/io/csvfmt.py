@@ -17,14 +17,20 @@ Without a header the columns are taken as canonical (``+y`` field side, ``+z`` d
 the *format convention*: the shape overrules it where it can tell (z up is common, e.g.
 the EN 15302 benchmark profiles) and the step says so.
 
-Writing (:func:`format_csv`): the canonical frame, ``# key: value`` header (profile, kind,
-side, source, convention, origin, units, inclination, points, analytic, smoothing,
-file, format, one ``step`` line per provenance step, generator), ``y_mm,z_mm``, rows with
-10 decimals.
+A sidecar ``PATH.json`` beside the file (``s.csv`` -> ``s.csv.json``) whose ``table`` is
+``"wrprofile profile"`` gives the same keys (``steps`` as a list); ``#`` lines in the file,
+if any, take precedence over it.
+
+Writing (:func:`format_csv` and :func:`csv_sidecar`): the canonical frame as a plain CSV
+(``y_mm,z_mm`` and rows with 10 decimals, nothing else: ``pandas.read_csv(path)`` loads it)
+and the metadata in the sidecar (profile, kind, side, source, convention, origin, units,
+inclination, points, analytic, smoothing, file, format, the provenance steps, generator).
+Files with the older ``# key: value`` header lines are still read.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -36,11 +42,14 @@ from wrprofile.io._raw import (NUMBER_SPLIT, RawProfile, decimal_comma_rows, hea
                                split_numbers, split_numbers_comment)
 from wrprofile.profile import Profile
 
-__all__ = ["parse_csv_text", "format_csv", "parse_convention", "CSV_COLUMNS"]
+__all__ = ["parse_csv_text", "format_csv", "csv_sidecar", "read_sidecar", "parse_convention", "CSV_COLUMNS",
+           "PROFILE_TABLE"]
 
 #: Column line of the canonical CSV (the same as ``wrprofile.standards.CSV_COLUMNS``).
 CSV_COLUMNS = "y_mm,z_mm"
 _GENERATOR = "wrprofile.io"
+#: The ``table`` value of a profile's sidecar ``PATH.json``.
+PROFILE_TABLE = "wrprofile profile"
 
 
 def parse_convention(text: str) -> tuple[str | None, str | None]:
@@ -96,6 +105,14 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         A row that is not numbers, a row with one number, or no data rows.
     """
     header: dict[str, list[str]] = {}
+    sidecar = read_sidecar(path)
+    if sidecar:
+        for key, value in sidecar.items():
+            key = str(key).strip().lower()
+            if key == "steps":
+                header["step"] = [str(v) for v in value or ()]
+            elif key not in ("table", "wrprofile_version", "columns") and value is not None:
+                header[key] = [str(value).lower() if isinstance(value, bool) else str(value)]
     names: list[str] | None = None
     texts: list[str] = []
     comments: list[str] = []
@@ -103,6 +120,7 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
 
     slow_rows: list[list[float]] = []
     seen_names = False
+    in_file: dict[str, bool] = {}
 
     def is_head(line):  # blank, '#' or the first non-numeric line (column names)
         nonlocal seen_names
@@ -124,7 +142,11 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         if s.startswith("#"):
             key, sep, value = s[1:].partition(":")
             if sep and key.strip():
-                header.setdefault(key.strip().lower(), []).append(value.strip())
+                k = key.strip().lower()
+                if k in header and not in_file.get(k):  # the file's own line wins over the sidecar
+                    del header[k]
+                in_file[k] = True
+                header.setdefault(k, []).append(value.strip())
             continue
         nums, comment = split_numbers_comment(s)
         if nums is None:
@@ -206,10 +228,13 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
             raise ProfileFormatError(
                 f"{path}: header 'smoothing: {h['smoothing']}' must be auto, gcv or a number") from None
     if header:
-        steps.append(f"CSV header: {', '.join(f'{k}: {v[-1]}' for k, v in header.items() if k != 'step')}")
+        steps.append(f"{'sidecar' if sidecar and not in_file else 'CSV header'}: {', '.join(f'{k}: {v[-1]}' for k, v in header.items() if k != 'step')}")
     if "step" in header:
-        steps.extend(f"(recorded in the file) {s}" for s in header["step"])
-    if header:
+        where = "sidecar" if sidecar and not in_file.get("step") else "file"
+        steps.extend(f"(recorded in the {where}) {s}" for s in header["step"])
+    if sidecar and not in_file:
+        layout = f"canonical CSV with its sidecar {path.name}.json"
+    elif header:
         layout = "canonical CSV with '# key: value' header"
     elif names is not None:
         layout = f"column header {','.join(names)}, no '#' metadata"
@@ -264,8 +289,22 @@ def _columns(names: list[str], path: Path) -> tuple[int, int, str | None]:
     return iy, iz, units
 
 
-def format_csv(profile: Profile) -> str:
-    """The canonical CSV text of ``profile``: ``# key: value`` header, ``y_mm,z_mm``, rows (10 decimals)."""
+def read_sidecar(path) -> dict:
+    """The metadata of a profile CSV from its sidecar ``PATH.json`` ({} when there is none,
+    or when it is not a profile's: its ``table`` is not :data:`PROFILE_TABLE`)."""
+    side = Path(path).with_name(Path(path).name + ".json")
+    try:
+        if not side.is_file():
+            return {}
+        data = json.loads(side.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ProfileFormatError(f"{side}: the sidecar of {Path(path).name} cannot be read ({exc}); fix or delete "
+                                 "it (the points are read without it)") from None
+    return data if isinstance(data, dict) and data.get("table") == PROFILE_TABLE else {}
+
+
+def csv_sidecar(profile: Profile) -> dict:
+    """The metadata of the canonical CSV of ``profile``: what its sidecar ``PATH.json`` holds."""
     from wrprofile import __version__
 
     prov = profile.provenance
@@ -275,25 +314,33 @@ def format_csv(profile: Profile) -> str:
     else:
         origin = "top of the head (highest point) at z = 0; lateral origin as aligned (see the steps)"
         inclination = "as in the source data"
-    items = [
-        ("profile", profile.name),
-        ("kind", profile.kind),
-        ("side", profile.side),
-        ("source", prov.source or "-"),
-        ("convention", "+y field side, +z down"),
-        ("origin", origin),
-        ("units", "mm"),
-        ("inclination", inclination),
-        ("points", str(profile.n_points)),
-        ("analytic", "true" if profile.analytic else "false"),
-        ("smoothing", "auto" if profile.smoothing is None else
-         ("gcv" if profile.smoothing == "gcv" else repr(float(profile.smoothing)))),
-    ]
+    meta = {
+        "table": PROFILE_TABLE,
+        "profile": profile.name,
+        "kind": profile.kind,
+        "side": profile.side,
+        "source": prov.source or "-",
+        "convention": "+y field side, +z down",
+        "origin": origin,
+        "units": "mm",
+        "columns": {"y_mm": "lateral coordinate [mm], +y field side",
+                    "z_mm": "vertical coordinate [mm], +z down"},
+        "inclination": inclination,
+        "points": int(profile.n_points),
+        "analytic": bool(profile.analytic),
+        "smoothing": "auto" if profile.smoothing is None else (
+            "gcv" if profile.smoothing == "gcv" else float(profile.smoothing)),
+    }
     if prov.file:
-        items.append(("file", prov.file))
+        meta["file"] = prov.file
     if prov.format:
-        items.append(("format", prov.format))
-    items += [("step", s.replace("\n", " ")) for s in prov.steps]
-    items.append(("generator", f"{_GENERATOR} {__version__}"))
-    head = "".join(f"# {k}: {v}\n" for k, v in items) + CSV_COLUMNS + "\n"
-    return head + "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(profile.y, profile.z))
+        meta["format"] = prov.format
+    meta["steps"] = [st.replace("\n", " ") for st in prov.steps]
+    meta["generator"] = f"{_GENERATOR} {__version__}"
+    return meta
+
+
+def format_csv(profile: Profile) -> str:
+    """The canonical CSV text of ``profile``: ``y_mm,z_mm`` and rows (10 decimals), nothing else
+    (its metadata is :func:`csv_sidecar`)."""
+    return CSV_COLUMNS + "\n" + "".join(f"{a:.10f},{b:.10f}\n" for a, b in zip(profile.y, profile.z))

@@ -1,4 +1,4 @@
-"""Writing profiles: canonical CSV, SIMPACK, GENSYS KPF, MiniProf keyword layout.
+"""Writing profiles: canonical CSV (+ ``PATH.json`` sidecar), SIMPACK, GENSYS KPF, MiniProf keyword layout.
 
 :func:`write_profile` chooses the format from ``fmt`` or the extension (``.csv``;
 ``.prw``/``.prr`` SIMPACK; ``.wheel``/``.rail`` KPF; ``.whl``/``.ban`` MiniProf) and writes
@@ -21,7 +21,7 @@ from typing import Literal
 
 from wrprofile._atomic import atomic_write_text
 from wrprofile.errors import ProfileFormatError, ProfileKindError
-from wrprofile.io.csvfmt import format_csv
+from wrprofile.io.csvfmt import csv_sidecar, format_csv
 from wrprofile.io.kpf import format_kpf
 from wrprofile.io.miniprof import format_miniprof
 from wrprofile.io.simpack import format_simpack
@@ -84,6 +84,10 @@ def format_profile(profile: Profile, fmt: str, file_name: str = "profile") -> st
 def write_profile(profile: Profile, path, *, fmt: str | None = None, spacing: float | None = None) -> Path:
     """Write ``profile`` to ``path`` atomically; return the path.
 
+    A CSV is plain (``y_mm,z_mm`` and the rows: ``pandas.read_csv(path)`` loads it); its
+    metadata (kind, side, convention, provenance steps...) goes into the sidecar
+    ``PATH.json`` beside it, which :func:`wrprofile.io.read_profile` reads back.
+
     Parameters
     ----------
     profile : Profile
@@ -113,4 +117,9 @@ def write_profile(profile: Profile, path, *, fmt: str | None = None, spacing: fl
                                  f"{spacing!r}")
     if spacing > 0:
         profile = profile.resample(spacing)
-    return atomic_write_text(path, format_profile(profile, f, path.name))
+    written = atomic_write_text(path, format_profile(profile, f, path.name))
+    if f == "csv":  # plain CSV; the metadata in the sidecar PATH.json (wrprofile.tables)
+        from wrprofile.tables import write_sidecar
+
+        write_sidecar(path, csv_sidecar(profile))
+    return written
