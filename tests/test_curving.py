@@ -77,18 +77,18 @@ def jump_function():
 def test_solution_through_a_jump_onto_the_flange():
     f = jump_function()
     # R = 375 m: Δr_req = 2 * 500 * 750 / 375000 = 2.0, inside the jump 0.625 -> 3.0
-    res = pure_rolling_shift(f, 500.0, 750.0, 375000.0, flange_contact_y=6.25)
+    res = pure_rolling_shift(f, 500.0, 750.0, 375000.0, flange_contact_y_mm=6.25)
     assert float(res.lateral_shift) == pytest.approx(6.25)
     assert bool(res.reached_by_jump)
     assert res.status == "flange" and bool(res.needs_flange)
     # R = 1500 m: Δr_req = 0.5 -> y = 5 on the tread
-    res = pure_rolling_shift(f, 500.0, 750.0, 1500000.0, flange_contact_y=6.25)
+    res = pure_rolling_shift(f, 500.0, 750.0, 1500000.0, flange_contact_y_mm=6.25)
     assert float(res.lateral_shift) == pytest.approx(5.0)
     assert res.status == "tread" and not bool(res.needs_flange)
     # R_min uses Δr just before the jump (0.625), not after it
     assert res.delta_r_before_flange == pytest.approx(0.625)
     assert res.min_radius_pure_rolling == pytest.approx(2 * 500 * 750 / 0.625)
-    left = pure_rolling_shift(f, 500.0, 750.0, 1500000.0, outer_rail="left", flange_contact_y=-6.25)
+    left = pure_rolling_shift(f, 500.0, 750.0, 1500000.0, outer_rail="left", flange_contact_y_mm=-6.25)
     assert float(left.lateral_shift) == pytest.approx(-5.0)
     assert left.min_radius_pure_rolling == pytest.approx(2 * 500 * 750 / 0.625)
 
@@ -99,7 +99,7 @@ def test_min_radius_on_a_cone():
     assert delta_r_before_flange(f, 8.0) == pytest.approx(0.8)
     assert min_radius_pure_rolling(f, 500.0, 750.0, 8.0) == pytest.approx(937500.0)
     assert math.isnan(min_radius_pure_rolling(f, 500.0, 750.0, math.nan))
-    res = pure_rolling_shift(f, 500.0, 750.0, [2e6, 937500.0 * 0.99], flange_contact_y=8.0)
+    res = pure_rolling_shift(f, 500.0, 750.0, [2e6, 937500.0 * 0.99], flange_contact_y_mm=8.0)
     assert list(res.status) == ["tread", "flange"]
 
 
@@ -144,7 +144,7 @@ def test_methods_7_klingel_example():
 def test_klingel_per_amplitude_vectorised():
     amp = np.array([1.0, 2.0, 3.0])
     lam = np.array([0.2, 0.1, 0.05])
-    res = klingel(lam, 460.0, 750.0, speed=50_000.0, amplitude=amp)
+    res = klingel(lam, 460.0, 750.0, speed_mm_s=50_000.0, amplitude_mm=amp)
     assert res.wavelength[1] / res.wavelength[0] == pytest.approx(math.sqrt(2))
     assert np.allclose(res.frequency, 50_000.0 / res.wavelength)
     assert list(res.to_dataframe().columns) == ["amplitude_mm", "conicity", "wavelength_mm", "frequency_hz"]
@@ -160,7 +160,7 @@ def test_klingel_non_positive_conicity_is_nan_with_warning():
     with pytest.raises(SetupError, match="e0"):
         klingel_wavelength(0.1, 460.0, 0.0)
     with pytest.raises(ConicityError, match="amplitude"):
-        klingel([0.1, 0.2], 460.0, 750.0, amplitude=[1.0])
+        klingel([0.1, 0.2], 460.0, 750.0, amplitude_mm=[1.0])
 
 
 def test_curving_on_the_contact_table_s1002_60e1():
@@ -176,3 +176,20 @@ def test_curving_on_the_contact_table_s1002_60e1():
     # R = 1000 m needs 2 r0 e0 / R = 0.69 mm
     assert 0 < res.lateral_shift[0] < yf and res.status[0] == "tread"
     assert res.status[1] == ("tread" if 1e5 >= res.min_radius_pure_rolling else "flange")
+
+
+def test_old_argument_names_are_refused_naming_the_new_one():
+    """Issue 11: units in the names of the Python API as on the command line (one shared helper)."""
+    from wrprofile.errors import RenamedArgumentError
+
+    with pytest.raises(RenamedArgumentError, match=r"curving_from_table\(\): the argument 'curve_radius' was renamed; "
+                                                   r"use curve_radius_mm \[mm\]"):
+        curving_from_table(None, curve_radius=5e5)
+    with pytest.raises(TypeError, match="use r0_mm"):  # a TypeError, as Python's own for a wrong keyword
+        klingel_wavelength(0.05, r0=460.0, e0_mm=750.0)
+    with pytest.raises(RenamedArgumentError, match="use speed_mm_s"):
+        klingel([0.1], 460.0, 750.0, speed=1e4)
+    assert float(klingel_wavelength(0.05, r0_mm=500.0, e0_mm=750.0)) == pytest.approx(17207.2, abs=0.1)
+    import inspect
+
+    assert list(inspect.signature(curving_from_table).parameters)[:2] == ["table", "curve_radius_mm"]

@@ -25,7 +25,9 @@ Klingel (``docs/methods.md`` §3.1, §3.6)
 ``L = 2π √(e0 r0 / tan γe)`` (:func:`klingel_wavelength`), ``f = v / L``
 (:func:`klingel_frequency`); for a conicity function ``tan γe(ŷ)`` per amplitude.
 
-Units: lengths in mm (also ``R`` and ``L``), speed in mm/s, frequency in Hz.
+Units: lengths in mm (also ``R`` and ``L``), speed in mm/s, frequency in Hz; every
+argument carries its unit in its name (``curve_radius_mm``, ``r0_mm``, ``speed_mm_s``,
+``flange_threshold_rad``); the old names (``curve_radius=``...) are refused, naming the new one.
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ from wrprofile.contact import FLANGE_ANGLE_THRESHOLD, flange_contact_start
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, OutsideValidityWarning, SetupError
 from wrprofile._arrays import readonly as _ro
+from wrprofile._units import renamed
 
 __all__ = [
     "OuterRail",
@@ -108,16 +111,17 @@ def _check_radius(R, e0) -> None:
         )
 
 
-def required_rolling_radius_difference(r0, e0, curve_radius) -> np.ndarray:
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]", curve_radius="curve_radius_mm [mm]")
+def required_rolling_radius_difference(r0_mm, e0_mm, curve_radius_mm) -> np.ndarray:
     """Rolling-radius difference for pure rolling in a curve, ``Δr_req = 2 r0 e0 / R`` [mm] (``docs/methods.md`` §4).
 
     Parameters
     ----------
-    r0 : array_like
+    r0_mm : array_like
         Nominal rolling radius [mm].
-    e0 : array_like
+    e0_mm : array_like
         Half the lateral distance between the nominal contact points [mm] (750).
-    curve_radius : array_like
+    curve_radius_mm : array_like
         Curve radius ``R`` [mm].
 
     Raises
@@ -125,21 +129,22 @@ def required_rolling_radius_difference(r0, e0, curve_radius) -> np.ndarray:
     SetupError
         A non-positive radius or distance.
     """
-    r0 = _positive("r0", r0, "mm", "nominal rolling radius, e.g. 460")
-    e0 = _positive("e0", e0, "mm", "half distance of the contact points, e.g. 750")
-    R = _positive("curve radius", curve_radius, "mm", "a curve of 500 m is 500000 mm")
-    _check_radius(R, e0)
-    return 2.0 * r0 * e0 / R
+    r0_mm = _positive("r0", r0_mm, "mm", "nominal rolling radius, e.g. 460")
+    e0_mm = _positive("e0", e0_mm, "mm", "half distance of the contact points, e.g. 750")
+    R = _positive("curve radius", curve_radius_mm, "mm", "a curve of 500 m is 500000 mm")
+    _check_radius(R, e0_mm)
+    return 2.0 * r0_mm * e0_mm / R
 
 
-def lateral_shift_linear(conicity, r0, e0, curve_radius) -> np.ndarray:
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]", curve_radius="curve_radius_mm [mm]")
+def lateral_shift_linear(conicity, r0_mm, e0_mm, curve_radius_mm) -> np.ndarray:
     """Pure-rolling shift for a constant conicity, ``y_R = r0 e0 / (λ R)`` [mm] (``docs/methods.md`` §4).
 
     Parameters
     ----------
     conicity : array_like
         Conicity ``λ`` (``Δr = 2 λ y``) [-]; positive.
-    r0, e0, curve_radius : array_like
+    r0_mm, e0_mm, curve_radius_mm : array_like
         [mm], see :func:`required_rolling_radius_difference`.
 
     Raises
@@ -159,7 +164,7 @@ def lateral_shift_linear(conicity, r0, e0, curve_radius) -> np.ndarray:
     lam = np.asarray(conicity, dtype=float)
     if not np.all(np.isfinite(lam) & (lam > 0)):
         raise ConicityError(f"conicity {conicity}: it must be positive and finite for the linear curving formula")
-    return required_rolling_radius_difference(r0, e0, curve_radius) / (2.0 * lam)
+    return required_rolling_radius_difference(r0_mm, e0_mm, curve_radius_mm) / (2.0 * lam)
 
 
 def _oriented(delta_r: DeltaRFunction, outer_rail: str):
@@ -191,7 +196,8 @@ def _first_reaching(x, left, right, target: float) -> tuple[float, bool]:
     return float(x0[k] + t * (x1[k] - x0[k])), False
 
 
-def delta_r_before_flange(delta_r: DeltaRFunction, flange_contact_y: float, *, outer_rail: OuterRail = "right") -> float:
+@renamed(flange_contact_y="flange_contact_y_mm [mm]")
+def delta_r_before_flange(delta_r: DeltaRFunction, flange_contact_y_mm: float, *, outer_rail: OuterRail = "right") -> float:
     """Largest rolling-radius difference reached before flange contact starts [mm].
 
     For the right outer rail: ``max Δr(y)`` over the table up to ``y_flange`` (its left
@@ -202,7 +208,7 @@ def delta_r_before_flange(delta_r: DeltaRFunction, flange_contact_y: float, *, o
     ----------
     delta_r : DeltaRFunction
         Δr(y) with its jumps [mm].
-    flange_contact_y : float
+    flange_contact_y_mm : float
         Shift at which the outer wheel's flange contact starts [mm] (NaN if never).
     outer_rail : {"right", "left"}
 
@@ -212,7 +218,7 @@ def delta_r_before_flange(delta_r: DeltaRFunction, flange_contact_y: float, *, o
         [mm]; NaN if ``flange_contact_y`` is NaN or outside the table.
     """
     _check_outer(outer_rail)
-    yf = float(flange_contact_y)
+    yf = float(flange_contact_y_mm)
     if not math.isfinite(yf):
         return math.nan
     x, left, right = _oriented(delta_r, outer_rail)
@@ -230,7 +236,8 @@ def delta_r_before_flange(delta_r: DeltaRFunction, flange_contact_y: float, *, o
     return float(max(values.max(), at))
 
 
-def min_radius_pure_rolling(delta_r: DeltaRFunction, r0, e0, flange_contact_y: float, *,
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]", flange_contact_y="flange_contact_y_mm [mm]")
+def min_radius_pure_rolling(delta_r: DeltaRFunction, r0_mm, e0_mm, flange_contact_y_mm: float, *,
                             outer_rail: OuterRail = "right") -> float:
     """Smallest curve radius negotiable in pure rolling before flange contact [mm] (``docs/methods.md`` §4).
 
@@ -240,9 +247,9 @@ def min_radius_pure_rolling(delta_r: DeltaRFunction, r0, e0, flange_contact_y: f
     ----------
     delta_r : DeltaRFunction
         Δr(y) [mm].
-    r0, e0 : float
+    r0_mm, e0_mm : float
         Nominal rolling radius and half distance of the contact points [mm].
-    flange_contact_y : float
+    flange_contact_y_mm : float
         Shift at which flange contact of the outer wheel starts [mm].
     outer_rail : {"right", "left"}
 
@@ -252,14 +259,14 @@ def min_radius_pure_rolling(delta_r: DeltaRFunction, r0, e0, flange_contact_y: f
         [mm]; ``inf`` if no positive Δr is available before the flange; NaN if flange
         contact does not start within the table.
     """
-    r0 = float(_positive("r0", r0, "mm", "nominal rolling radius, e.g. 460"))
-    e0 = float(_positive("e0", e0, "mm", "half distance of the contact points, e.g. 750"))
-    d = delta_r_before_flange(delta_r, flange_contact_y, outer_rail=outer_rail)
+    r0_mm = float(_positive("r0", r0_mm, "mm", "nominal rolling radius, e.g. 460"))
+    e0_mm = float(_positive("e0", e0_mm, "mm", "half distance of the contact points, e.g. 750"))
+    d = delta_r_before_flange(delta_r, flange_contact_y_mm, outer_rail=outer_rail)
     if math.isnan(d):
         return math.nan
     if d <= 0:
         return math.inf
-    return 2.0 * r0 * e0 / d
+    return 2.0 * r0_mm * e0_mm / d
 
 
 @dataclass(frozen=True, eq=False)
@@ -331,14 +338,16 @@ class CurvingResult(Display):
         })
 
 
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]", curve_radius="curve_radius_mm [mm]",
+         flange_contact_y="flange_contact_y_mm [mm]")
 def pure_rolling_shift(
     delta_r: DeltaRFunction,
-    r0: float,
-    e0: float,
-    curve_radius,
+    r0_mm: float,
+    e0_mm: float,
+    curve_radius_mm,
     *,
     outer_rail: OuterRail = "right",
-    flange_contact_y: float = math.nan,
+    flange_contact_y_mm: float = math.nan,
 ) -> CurvingResult:
     """Solve ``Δr(y_R) = Δr_req`` on a Δr function with jumps (``docs/methods.md`` §4, nonlinear form).
 
@@ -352,13 +361,13 @@ def pure_rolling_shift(
     ----------
     delta_r : DeltaRFunction
         Δr(y) = r_right − r_left with explicit jumps [mm].
-    r0, e0 : float
+    r0_mm, e0_mm : float
         Nominal rolling radius and half distance of the contact points [mm].
-    curve_radius : float or array_like
+    curve_radius_mm : float or array_like
         Curve radii [mm].
     outer_rail : {"right", "left"}
         The rail on the outside of the curve.
-    flange_contact_y : float, optional
+    flange_contact_y_mm : float, optional
         Shift at which the outer wheel's flange contact starts [mm]
         (``ContactTable.flange_contact_y``).
 
@@ -374,11 +383,11 @@ def pure_rolling_shift(
     _check_outer(outer_rail)
     if not isinstance(delta_r, DeltaRFunction):
         raise SetupError(f"delta_r must be a wrprofile.deltar.DeltaRFunction, got {type(delta_r).__name__}")
-    R = np.atleast_1d(np.asarray(curve_radius, dtype=float))
-    req = np.atleast_1d(required_rolling_radius_difference(r0, e0, R))
+    R = np.atleast_1d(np.asarray(curve_radius_mm, dtype=float))
+    req = np.atleast_1d(required_rolling_radius_difference(r0_mm, e0_mm, R))
     x, left, right = _oriented(delta_r, outer_rail)
     sign = 1.0 if outer_rail == "right" else -1.0
-    yf = float(flange_contact_y)
+    yf = float(flange_contact_y_mm)
     yf_o = sign * yf if math.isfinite(yf) else math.nan
     shifts = np.full(R.shape, np.nan)
     jumps = np.zeros(R.shape, dtype=bool)
@@ -392,19 +401,20 @@ def pure_rolling_shift(
         else:
             status[i] = "flange" if (math.isfinite(yf_o) and x[0] < yf_o <= x[-1]) else "not_reached"
     d_before = delta_r_before_flange(delta_r, yf, outer_rail=outer_rail)
-    r_min = min_radius_pure_rolling(delta_r, r0, e0, yf, outer_rail=outer_rail)
-    scalar = np.ndim(curve_radius) == 0
+    r_min = min_radius_pure_rolling(delta_r, r0_mm, e0_mm, yf, outer_rail=outer_rail)
+    scalar = np.ndim(curve_radius_mm) == 0
     pick = (lambda a: a[0]) if scalar else (lambda a: a)
     return CurvingResult(
         curve_radius=pick(R), delta_r_required=pick(req), lateral_shift=pick(shifts), reached_by_jump=pick(jumps),
         status=pick(status), needs_flange=pick(status == "flange"), flange_contact_y=yf,
-        delta_r_before_flange=d_before, min_radius_pure_rolling=r_min, r0=float(r0), e0=float(e0),
+        delta_r_before_flange=d_before, min_radius_pure_rolling=r_min, r0=float(r0_mm), e0=float(e0_mm),
         outer_rail=outer_rail,
     )
 
 
-def curving_from_table(table, curve_radius, *, outer_rail: OuterRail = "right",
-                       flange_threshold: float = DEFAULT_FLANGE_THRESHOLD) -> CurvingResult:
+@renamed(curve_radius="curve_radius_mm [mm] (500 m = 500000)", flange_threshold="flange_threshold_rad [rad]")
+def curving_from_table(table, curve_radius_mm, *, outer_rail: OuterRail = "right",
+                       flange_threshold_rad: float = DEFAULT_FLANGE_THRESHOLD) -> CurvingResult:
     """:func:`pure_rolling_shift` on a contact table: its Δr function, flange start and setup.
 
     ``r0`` is the mean of the two nominal rolling radii of the setup, ``e0`` the setup's
@@ -413,10 +423,10 @@ def curving_from_table(table, curve_radius, *, outer_rail: OuterRail = "right",
     Parameters
     ----------
     table : wrprofile.contact.ContactTable
-    curve_radius : float or array_like
+    curve_radius_mm : float or array_like
         Curve radii [mm].
     outer_rail : {"right", "left"}
-    flange_threshold : float
+    flange_threshold_rad : float
         Contact angle at which flange contact starts [rad] (default 45°).
 
     Returns
@@ -428,20 +438,21 @@ def curving_from_table(table, curve_radius, *, outer_rail: OuterRail = "right",
     if setup is None:
         raise SetupError("the contact table carries no setup: r0 and e0 are unknown; use pure_rolling_shift()")
     r0 = 0.5 * (float(setup.r0_left) + float(setup.r0_right))
-    yf = flange_contact_start(table, outer_rail, flange_threshold)
-    return pure_rolling_shift(table.delta_r_function(), r0, float(setup.e0), curve_radius,
-                              outer_rail=outer_rail, flange_contact_y=yf)
+    yf = flange_contact_start(table, outer_rail, flange_threshold_rad)
+    return pure_rolling_shift(table.delta_r_function(), r0, float(setup.e0), curve_radius_mm,
+                              outer_rail=outer_rail, flange_contact_y_mm=yf)
 
 
 # ----------------------------------------------------------------------------- Klingel
-def klingel_wavelength(conicity, r0, e0) -> np.ndarray:
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]")
+def klingel_wavelength(conicity, r0_mm, e0_mm) -> np.ndarray:
     """Klingel wavelength ``L = 2π √(e0 r0 / λ)`` [mm] (``docs/methods.md`` §3.1, §3.6).
 
     Parameters
     ----------
     conicity : array_like
         Conicity ``λ`` or equivalent conicity ``tan γe(ŷ)`` per amplitude [-].
-    r0, e0 : float
+    r0_mm, e0_mm : float
         Nominal rolling radius and half distance of the contact points [mm].
 
     Returns
@@ -462,8 +473,8 @@ def klingel_wavelength(conicity, r0, e0) -> np.ndarray:
     >>> round(float(klingel_wavelength(0.05, 500.0, 750.0)) / 1000, 1)
     17.2
     """
-    r0 = _positive("r0", r0, "mm", "nominal rolling radius, e.g. 460")
-    e0 = _positive("e0", e0, "mm", "half distance of the contact points, e.g. 750")
+    r0_mm = _positive("r0", r0_mm, "mm", "nominal rolling radius, e.g. 460")
+    e0_mm = _positive("e0", e0_mm, "mm", "half distance of the contact points, e.g. 750")
     lam = np.asarray(conicity, dtype=float)
     bad = np.isfinite(lam) & (lam <= 0)
     if np.any(bad):
@@ -472,17 +483,18 @@ def klingel_wavelength(conicity, r0, e0) -> np.ndarray:
             OutsideValidityWarning, stacklevel=2,
         )
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(lam > 0, 2.0 * math.pi * np.sqrt(e0 * r0 / np.where(lam > 0, lam, 1.0)), np.nan)
+        return np.where(lam > 0, 2.0 * math.pi * np.sqrt(e0_mm * r0_mm / np.where(lam > 0, lam, 1.0)), np.nan)
 
 
-def klingel_frequency(wavelength, speed) -> np.ndarray:
+@renamed(wavelength="wavelength_mm [mm]", speed="speed_mm_s [mm/s]")
+def klingel_frequency(wavelength_mm, speed_mm_s) -> np.ndarray:
     """Frequency of the kinematic oscillation ``f = v / L`` [Hz] (``docs/methods.md`` §3.6).
 
     Parameters
     ----------
-    wavelength : array_like
+    wavelength_mm : array_like
         ``L`` [mm].
-    speed : array_like
+    speed_mm_s : array_like
         Running speed ``v`` [mm/s] (km/h × :data:`MM_PER_S_PER_KMH`).
 
     Raises
@@ -490,11 +502,11 @@ def klingel_frequency(wavelength, speed) -> np.ndarray:
     SetupError
         A negative or non-finite speed.
     """
-    v = np.asarray(speed, dtype=float)
+    v = np.asarray(speed_mm_s, dtype=float)
     if not np.all(np.isfinite(v) & (v >= 0)):
         raise SetupError(f"speed {speed} mm/s: it must be a finite number ≥ 0")
     with np.errstate(invalid="ignore", divide="ignore"):
-        return v / np.asarray(wavelength, dtype=float)
+        return v / np.asarray(wavelength_mm, dtype=float)
 
 
 @dataclass(frozen=True, eq=False)
@@ -546,18 +558,19 @@ class KlingelResult(Display):
         return pd.DataFrame(data)
 
 
-def klingel(conicity, r0, e0, *, speed: float | None = None, amplitude=None) -> KlingelResult:
+@renamed(r0="r0_mm [mm]", e0="e0_mm [mm]", speed="speed_mm_s [mm/s]", amplitude="amplitude_mm [mm]")
+def klingel(conicity, r0_mm, e0_mm, *, speed_mm_s: float | None = None, amplitude_mm=None) -> KlingelResult:
     """Klingel wavelength and frequency for a conicity or a conicity function (``docs/methods.md`` §3.1, §3.6).
 
     Parameters
     ----------
     conicity : array_like
         ``λ`` or ``tan γe(ŷ)`` [-].
-    r0, e0 : float
+    r0_mm, e0_mm : float
         [mm]
-    speed : float, optional
+    speed_mm_s : float, optional
         [mm/s]
-    amplitude : array_like, optional
+    amplitude_mm : array_like, optional
         Amplitudes ``ŷ`` belonging to ``conicity`` [mm] (same shape).
 
     Returns
@@ -571,15 +584,15 @@ def klingel(conicity, r0, e0, *, speed: float | None = None, amplitude=None) -> 
     """
     lam = np.asarray(conicity, dtype=float)
     amp = None
-    if amplitude is not None:
-        amp = np.asarray(amplitude, dtype=float)
+    if amplitude_mm is not None:
+        amp = np.asarray(amplitude_mm, dtype=float)
         if amp.shape != lam.shape:
             raise ConicityError(f"{amp.size} amplitudes for {lam.size} conicity values: give one amplitude per value")
-    L = klingel_wavelength(lam, r0, e0)
-    if speed is None:
+    L = klingel_wavelength(lam, r0_mm, e0_mm)
+    if speed_mm_s is None:
         f = np.full(L.shape, np.nan)
         v = math.nan
     else:
-        f = klingel_frequency(L, speed)
-        v = float(speed)
-    return KlingelResult(conicity=lam, wavelength=L, frequency=f, speed=v, amplitude=amp, r0=float(r0), e0=float(e0))
+        f = klingel_frequency(L, speed_mm_s)
+        v = float(speed_mm_s)
+    return KlingelResult(conicity=lam, wavelength=L, frequency=f, speed=v, amplitude=amp, r0=float(r0_mm), e0=float(e0_mm))

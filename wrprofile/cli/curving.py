@@ -107,7 +107,7 @@ def run(args) -> int:
 
         table = table_from_args(args)
         res = curving_from_table(table, radii, outer_rail=args.outer_rail,
-                                 flange_threshold=math.radians(args.flange_threshold_deg))
+                                 flange_threshold_rad=math.radians(args.flange_threshold_deg))
         data = {
             "method": "nonlinear (Δr(y_R) = 2 r0 e0 / R on the contact table, docs/methods.md §4)",
             "curve_radius_m": _pack([r / 1000.0 for r in radii], single),

@@ -91,7 +91,7 @@ def run(args) -> int:
             amp = np.asarray(args.amplitude, dtype=float)
         r0 = args.r0 if args.r0 is not None else 460.0
         e0 = args.e0 if args.e0 is not None else 750.0
-        res = klingel(lam, r0, e0, speed=speed, amplitude=amp)
+        res = klingel(lam, r0, e0, speed_mm_s=speed, amplitude_mm=amp)
         source = "given conicity"
     else:
         if args.e0 is not None:
@@ -106,7 +106,7 @@ def run(args) -> int:
         e0 = float(setup.e0)
         amp = np.asarray(args.amplitude if args.amplitude is not None else [3.0], dtype=float)
         cf = conicity_function(table.delta_r_function(), amp, r0=r0, e0=e0)
-        res = klingel(cf.tan_gamma_e, r0, e0, speed=speed, amplitude=amp)
+        res = klingel(cf.tan_gamma_e, r0, e0, speed_mm_s=speed, amplitude_mm=amp)
         source = f"equivalent conicity of the pair ({cf.method} method, EN 15302)"
     n = res.wavelength.size
     single = n == 1
