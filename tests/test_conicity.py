@@ -316,10 +316,10 @@ def test_methods_3_4_unweighted_regression_runs_low_e1(shared_data):
     # 0.1 mm table points; the continuous fit over [−ŷ, ŷ] (default) is lower still,
     # because the point sum over-weights the two end points.
     f, _, _ = _read_case(shared_data, "E1")
-    sampled = _quiet(equivalent_conicity, f, 3.0, method="regression", regression_step=0.1)
+    sampled = _quiet(equivalent_conicity, f, 3.0, method="regression", regression_step_mm=0.1)
     assert sampled == pytest.approx(0.1785, abs=0.00005)
     assert _quiet(equivalent_conicity, f, 3.0, method="regression") < sampled < 0.188
-    fine = _quiet(equivalent_conicity, f, 3.0, method="regression", regression_step=0.001)
+    fine = _quiet(equivalent_conicity, f, 3.0, method="regression", regression_step_mm=0.001)
     assert fine == pytest.approx(_quiet(equivalent_conicity, f, 3.0, method="regression"), abs=5e-5)
 
 
@@ -384,7 +384,7 @@ def test_unknown_method_lists_the_valid_ones():
     with pytest.raises(ValueError, match="closed-form, sine-substitution"):
         equivalent_conicity(_cone(0.1), 1.0, integration="simpson")
     with pytest.raises(ConicityError, match="regression_step applies"):
-        equivalent_conicity(_cone(0.1), 1.0, method="harmonic", regression_step=0.1)
+        equivalent_conicity(_cone(0.1), 1.0, method="harmonic", regression_step_mm=0.1)
 
 
 def test_not_a_delta_r_function_is_an_error():
@@ -412,7 +412,7 @@ def test_reference_amplitude_rejects_bad_play(bad):
 
 def test_conicity_function_result():
     f = _cone(0.2)
-    res = conicity_function(f, [1.0, 2.0, 3.0], tg_minus_sr=6.0)
+    res = conicity_function(f, [1.0, 2.0, 3.0], tg_minus_sr_mm=6.0)
     assert isinstance(res, ConicityResult)
     assert res.reference_amplitude == 2.5 and res.tan_gamma_e_reference == pytest.approx(0.2)
     assert "unconfirmed" in res.reference_amplitude_basis
@@ -434,7 +434,7 @@ def test_conicity_function_reference_amplitude_defaults_and_override():
     f = _cone(0.2)
     res = conicity_function(f, [1.0])
     assert res.reference_amplitude == 3.0 and "assumed" in res.reference_amplitude_basis
-    res = conicity_function(f, [1.0], reference_amplitude_mm=2.2, tg_minus_sr=1.0)
+    res = conicity_function(f, [1.0], reference_amplitude_mm=2.2, tg_minus_sr_mm=1.0)
     assert res.reference_amplitude == 2.2 and res.reference_amplitude_basis.startswith("given")
 
 
@@ -445,3 +445,20 @@ def test_conicity_function_jump_positions_and_e4_wavelength(shared_data):
     f4, a, _ = _read_case(shared_data, "E4")
     res = conicity_function(f4, [1.0, 3.0])
     assert res.tan_gamma_e[0] == 0.0 and np.isnan(res.wavelength[0]) and np.isfinite(res.wavelength[1])
+
+
+def test_units_are_in_the_argument_names():
+    """Issue 11: ``tg_minus_sr_mm``, ``regression_step_mm``, ``r0_mm``/``e0_mm``; the old names refused."""
+    from wrprofile.conicity import conicity_of, reference_amplitude
+    from wrprofile.errors import RenamedArgumentError
+
+    assert reference_amplitude(tg_minus_sr_mm=6.0) == pytest.approx(2.5)
+    with pytest.raises(RenamedArgumentError, match=r"reference_amplitude\(\): the argument 'tg_minus_sr' was "
+                                                   r"renamed; use tg_minus_sr_mm \[mm\]"):
+        reference_amplitude(tg_minus_sr=6.0)
+    with pytest.raises(RenamedArgumentError, match="use tg_minus_sr_mm"):
+        conicity_of(None, tg_minus_sr=6.0)
+    with pytest.raises(RenamedArgumentError, match="use e0_mm"):
+        conicity_function(_cone(0.1), [1.0], e0=750.0)
+    with pytest.raises(RenamedArgumentError, match="use regression_step_mm"):
+        equivalent_conicity(_cone(0.1), 1.0, method="regression", regression_step=0.1)

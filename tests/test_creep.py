@@ -248,13 +248,13 @@ def test_spin_coupling_sign_against_contact_full_theory():
     """
     E = 82000.0 * 2 * 1.28  # G = E / (2 (1 + ν)) = 82000 MPa
     r = creep_contact(82000.0, 8.0, 4.0, 0.0, -6.25e-4, 6.25e-4, friction=0.3,
-                      young_wheel=E, poisson_wheel=0.28, young_rail=E, poisson_rail=0.28)
+                      young_wheel_mpa=E, poisson_wheel=0.28, young_rail_mpa=E, poisson_rail=0.28)
     assert r.shear_modulus == pytest.approx(82000.0) and r.poisson_ratio == pytest.approx(0.28)
     assert float(r.force_x) == 0.0
     assert float(r.linear_force_y) < 0 and float(r.force_y) < 0
     assert float(r.force_y) == pytest.approx(-1.494e4, rel=0.15)
     no_spin = creep_contact(82000.0, 8.0, 4.0, 0.0, -6.25e-4, 0.0, friction=0.3,
-                            young_wheel=E, poisson_wheel=0.28, young_rail=E, poisson_rail=0.28)
+                            young_wheel_mpa=E, poisson_wheel=0.28, young_rail_mpa=E, poisson_rail=0.28)
     assert float(no_spin.linear_force_y) > 0  # the lateral creepage alone pushes the other way
 
 

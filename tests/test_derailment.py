@@ -35,7 +35,7 @@ def test_methods_6_nadal_and_weinstock_at_70_deg():
 
 def test_methods_6_axle_case_below_limits():
     """Y_f = 70 kN, Q_f = 75 kN, Y_n = 25 kN, Q_n = 90 kN: 0.93 and S = 1.21, below both limits."""
-    c = check_axle(70e3, 75e3, 25e3, 90e3, flange_angle=BETA70, friction=0.35)
+    c = check_axle(70e3, 75e3, 25e3, 90e3, flange_angle_rad=BETA70, friction=0.35)
     assert float(c.yq_flanging) == pytest.approx(0.93, abs=0.005)
     assert float(c.axle_sum) == pytest.approx(1.21, abs=0.005)
     assert not bool(c.nadal_exceeded) and not bool(c.weinstock_exceeded)
@@ -43,14 +43,14 @@ def test_methods_6_axle_case_below_limits():
 
 def test_methods_6_axle_case_above_limits():
     """With Q_f = 50 kN: 1.40 and S = 1.68, above both limits."""
-    c = check_axle(70e3, 50e3, 25e3, 90e3, flange_angle=BETA70, friction=0.35)
+    c = check_axle(70e3, 50e3, 25e3, 90e3, flange_angle_rad=BETA70, friction=0.35)
     assert float(c.yq_flanging) == pytest.approx(1.40, abs=0.005)
     assert float(c.axle_sum) == pytest.approx(1.68, abs=0.005)
     assert bool(c.nadal_exceeded) and bool(c.weinstock_exceeded)
 
 
 def test_axle_check_single_wheel_and_vectorised():
-    c = check_axle([70e3, 70e3], [75e3, 50e3], flange_angle=BETA70, friction=0.35)
+    c = check_axle([70e3, 70e3], [75e3, 50e3], flange_angle_rad=BETA70, friction=0.35)
     assert list(c.nadal_exceeded) == [False, True]
     assert np.all(np.isnan(c.axle_sum)) and not c.weinstock_exceeded.any()
     assert len(c.to_dataframe()) == 2
@@ -107,7 +107,7 @@ def test_friction_limits_of_the_accepted_range():
     assert float(nadal_limit(BETA70, 0.0)) == pytest.approx(math.tan(BETA70))
     assert float(nadal_limit(BETA70, MAX_FRICTION)) == pytest.approx(math.tan(BETA70 - math.pi / 4))
     with pytest.raises(SetupError, match="friction"):
-        check_axle(70e3, 75e3, flange_angle=BETA70, friction=3.0)
+        check_axle(70e3, 75e3, flange_angle_rad=BETA70, friction=3.0)
 
 
 def test_nadal_nonpositive_exactly_where_beta_below_friction_angle():
@@ -127,9 +127,9 @@ def test_nadal_nonpositive_exactly_where_beta_below_friction_angle():
 
 def test_bad_axle_forces():
     with pytest.raises(SignalError, match="positive"):
-        check_axle(70e3, 0.0, flange_angle=BETA70, friction=0.35)
+        check_axle(70e3, 0.0, flange_angle_rad=BETA70, friction=0.35)
     with pytest.raises(SignalError, match="both"):
-        check_axle(70e3, 75e3, 25e3, flange_angle=BETA70, friction=0.35)
+        check_axle(70e3, 75e3, 25e3, flange_angle_rad=BETA70, friction=0.35)
 
 
 # ----------------------------------------------------------------- signal screening
@@ -235,8 +235,8 @@ def test_check_axle_refuses_the_old_force_names():
     from wrprofile.errors import RenamedArgumentError
 
     with pytest.raises(RenamedArgumentError, match="use y_flanging_n"):
-        check_axle(y_flanging=70e3, q_flanging_n=75e3, flange_angle=BETA70, friction=0.35)
-    c = check_axle(y_flanging_n=70e3, q_flanging_n=75e3, y_other_n=25e3, q_other_n=90e3, flange_angle=BETA70,
+        check_axle(y_flanging=70e3, q_flanging_n=75e3, flange_angle_rad=BETA70, friction=0.35)
+    c = check_axle(y_flanging_n=70e3, q_flanging_n=75e3, y_other_n=25e3, q_other_n=90e3, flange_angle_rad=BETA70,
                    friction=0.35)
     assert float(c.axle_sum) == pytest.approx(70 / 75 + 25 / 90)
 
@@ -259,3 +259,18 @@ def test_screening_bad_signals(kwargs, match):
     q = kwargs.pop("q", np.full(5, 1.0))
     with pytest.raises(SignalError, match=match):
         screen_yq(np.full(5, 0.5), q, **kwargs)
+
+
+def test_flange_angle_is_named_with_its_unit():
+    """Issue 11: ``flange_angle_rad`` in the API (the CLI has --flange-angle-deg); the old name is refused."""
+    from wrprofile.derailment import limit_table, nadal_limit
+    from wrprofile.errors import RenamedArgumentError
+
+    assert float(nadal_limit(flange_angle_rad=BETA70, friction=0.35)) == pytest.approx(1.222, abs=5e-4)
+    with pytest.raises(RenamedArgumentError, match=r"nadal_limit\(\): the argument 'flange_angle' was renamed; "
+                                                   r"use flange_angle_rad \[rad\]"):
+        nadal_limit(flange_angle=BETA70, friction=0.35)
+    with pytest.raises(RenamedArgumentError, match="use flange_angle_rad"):
+        check_axle(70e3, 75e3, flange_angle=BETA70, friction=0.35)
+    with pytest.raises(RenamedArgumentError, match="use flange_angles_rad"):
+        limit_table(flange_angles=[BETA70])

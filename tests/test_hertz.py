@@ -31,7 +31,7 @@ from wrprofile.hertz import (
     semi_axes,
 )
 
-STEEL = dict(young_wheel=210000.0, young_rail=210000.0, poisson_wheel=0.25, poisson_rail=0.25)
+STEEL = dict(young_wheel_mpa=210000.0, young_rail_mpa=210000.0, poisson_wheel=0.25, poisson_rail=0.25)
 
 
 # ----------------------------------------------------------------- docs/methods.md §5 check
@@ -176,8 +176,8 @@ def test_different_materials_combined_modulus():
     """1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2, symmetric in the two bodies."""
     E = float(combined_modulus(210000.0, 0.3, 70000.0, 0.33))
     assert 1 / E == pytest.approx((1 - 0.09) / 210000 + (1 - 0.33**2) / 70000)
-    r1 = hertz_contact(60000, 460, 300, np.inf, 300, young_wheel=210000, poisson_wheel=0.3, young_rail=70000, poisson_rail=0.33)
-    r2 = hertz_contact(60000, 460, 300, np.inf, 300, young_wheel=70000, poisson_wheel=0.33, young_rail=210000, poisson_rail=0.3)
+    r1 = hertz_contact(60000, 460, 300, np.inf, 300, young_wheel_mpa=210000, poisson_wheel=0.3, young_rail_mpa=70000, poisson_rail=0.33)
+    r2 = hertz_contact(60000, 460, 300, np.inf, 300, young_wheel_mpa=70000, poisson_wheel=0.33, young_rail_mpa=210000, poisson_rail=0.3)
     assert float(r1.a) == pytest.approx(float(r2.a))
     # a softer rail gives a larger patch and lower pressure
     r3 = hertz_contact(60000, 460, 300, np.inf, 300)
@@ -211,20 +211,20 @@ def test_normal_force_from_wheel_load():
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(normal_force=0.0), "positive"),
-        (dict(normal_force=-5.0), "positive"),
+        (dict(normal_force_n=0.0), "positive"),
+        (dict(normal_force_n=-5.0), "positive"),
         (dict(poisson_wheel=0.6), "Poisson"),
         (dict(poisson_rail=-0.1), "Poisson"),
-        (dict(young_rail=0.0), "Young"),
-        (dict(r_y1=-300.0, r_y2=-200.0), "concave-concave"),
-        (dict(r_y1=-200.0, r_y2=300.0), "conformal"),
-        (dict(r_x1=0.0), "non-zero"),
+        (dict(young_rail_mpa=0.0), "Young"),
+        (dict(r_y1_mm=-300.0, r_y2_mm=-200.0), "concave-concave"),
+        (dict(r_y1_mm=-200.0, r_y2_mm=300.0), "conformal"),
+        (dict(r_x1_mm=0.0), "non-zero"),
         (dict(method="tabel"), "table, table-linear, exact"),
         (dict(friction=-0.1), "friction"),
     ],
 )
 def test_bad_input_raises_hertz_error(kwargs, match):
-    args = dict(normal_force=60000.0, r_x1=460.0, r_y1=300.0, r_x2=np.inf, r_y2=300.0)
+    args = dict(normal_force_n=60000.0, r_x1_mm=460.0, r_y1_mm=300.0, r_x2_mm=np.inf, r_y2_mm=300.0)
     args.update(kwargs)
     with pytest.raises(HertzError, match=match):
         hertz_contact(**args)
@@ -235,17 +235,17 @@ def test_bad_input_raises_hertz_error(kwargs, match):
     "radii, match, wrong",
     [
         # r_y1 = r_y2 = inf: B = 0, a cylinder on a plane -- used to blame a concave radius nobody gave
-        (dict(r_y1=np.inf, r_y2=np.inf), r"both lateral radii are infinite \(r_y1 = r_y2 = inf\), so B = 0: a line "
+        (dict(r_y1_mm=np.inf, r_y2_mm=np.inf), r"both lateral radii are infinite \(r_y1 = r_y2 = inf\), so B = 0: a line "
                                          "contact", "tighter"),
-        (dict(r_x1=np.inf, r_x2=np.inf), r"both rolling-direction radii are infinite .* so A = 0: a line contact",
+        (dict(r_x1_mm=np.inf, r_x2_mm=np.inf), r"both rolling-direction radii are infinite .* so A = 0: a line contact",
          "tighter"),
-        (dict(r_y1=-300.0, r_y2=np.inf), r"r_y1 = -300 mm is concave against a straight r_y2 = inf", "tighter"),
-        (dict(r_y1=300.0, r_y2=-300.0), r"the concave r_y2 = -300 mm is tighter than \(or equal to\) the convex "
+        (dict(r_y1_mm=-300.0, r_y2_mm=np.inf), r"r_y1 = -300 mm is concave against a straight r_y2 = inf", "tighter"),
+        (dict(r_y1_mm=300.0, r_y2_mm=-300.0), r"the concave r_y2 = -300 mm is tighter than \(or equal to\) the convex "
                                         r"r_y1 = 300 mm: a conformal contact", "line contact"),
     ],
 )
 def test_non_hertzian_radii_give_the_right_reason(radii, match, wrong):
-    args = dict(normal_force=60000.0, r_x1=460.0, r_y1=300.0, r_x2=np.inf, r_y2=300.0)
+    args = dict(normal_force_n=60000.0, r_x1_mm=460.0, r_y1_mm=300.0, r_x2_mm=np.inf, r_y2_mm=300.0)
     args.update(radii)
     with pytest.raises(HertzError, match=match) as exc:
         hertz_contact(**args)
@@ -343,11 +343,11 @@ def test_along_table_no_warning_when_all_valid():
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [(dict(wheel_load=0.0), "positive"), (dict(wheel_load=[1e5, 1e5]), "one per shift"), (dict(method="x"), "table, table-linear, exact"), (dict(load_sharing="x"), "full, equal"),
+    [(dict(wheel_load_n=0.0), "positive"), (dict(wheel_load_n=[1e5, 1e5]), "one per shift"), (dict(method="x"), "table, table-linear, exact"), (dict(load_sharing="x"), "full, equal"),
      (dict(invalid="x"), "nan, keep"), (dict(poisson_rail=0.7), "Poisson")],
 )
 def test_along_table_bad_options(kwargs, match):
-    args = dict(wheel_load=100000.0)
+    args = dict(wheel_load_n=100000.0)
     args.update(kwargs)
     with pytest.raises(HertzError, match=match):
         hertz_along_table(_fake_table(), **args)
@@ -396,3 +396,20 @@ def test_along_sweep_s1002_60e1_1_40(s1002_60e1_table):
         assert r.flag[np.argmin(np.abs(table.y))] & HertzFlag.CURVATURE_VARIATION
     # mirror symmetry of the symmetric pair
     assert np.allclose(res.left.max_pressure, res.right.max_pressure[::-1], equal_nan=True, rtol=1e-6)
+
+
+def test_units_are_in_the_argument_names():
+    """Issue 11: ``normal_force_n``, ``r_x1_mm``, ``young_wheel_mpa``, ``wheel_load_n``; the old names refused."""
+    from wrprofile.errors import RenamedArgumentError
+
+    r = hertz_contact(normal_force_n=60000.0, r_x1_mm=460.0, r_y1_mm=300.0, r_y2_mm=300.0, **STEEL)
+    assert float(r.a) == pytest.approx(6.739, abs=1e-3)
+    with pytest.raises(RenamedArgumentError, match=r"hertz_contact\(\): the argument 'normal_force' was renamed; "
+                                                   r"use normal_force_n \[N\]"):
+        hertz_contact(normal_force=60000.0, r_x1_mm=460.0, r_y1_mm=300.0)
+    with pytest.raises(RenamedArgumentError, match=r"use young_wheel_mpa \[MPa\]"):
+        hertz_contact(60000.0, 460.0, 300.0, young_wheel=210000.0)
+    with pytest.raises(RenamedArgumentError, match="use wheel_load_n"):
+        hertz_along_table(None, wheel_load=60000.0)
+    with pytest.raises(RenamedArgumentError, match="use flange_threshold_rad"):
+        hertz_along_table(None, 60000.0, flange_threshold=0.7)

@@ -61,7 +61,7 @@ def test_conicity_of_applies_the_reference_amplitude_rule():
     assert r.tan_gamma_e_reference == pytest.approx(0.1771, abs=5e-4)
     same = wrprofile.conicity_of(wrprofile.contact_table(setup))
     assert same.tan_gamma_e_reference == pytest.approx(r.tan_gamma_e_reference, rel=1e-12)
-    play = wrprofile.conicity_of(setup, tg_minus_sr=6.0)
+    play = wrprofile.conicity_of(setup, tg_minus_sr_mm=6.0)
     assert play.reference_amplitude == 2.5  # ((TG - SR) - 1) / 2
 
 

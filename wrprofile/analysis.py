@@ -29,6 +29,7 @@ from wrprofile.assembly import Setup, lateral_play
 from wrprofile.conicity import METHODS, ConicityResult
 from wrprofile.contact import DEFAULT_TOLERANCE, ContactTable, contact_table
 from wrprofile.errors import WrProfileError
+from wrprofile._units import renamed
 
 __all__ = [
     "DEFAULT_WHEEL_LOAD",
@@ -59,14 +60,16 @@ DEFAULT_MAP_FLANGE_BACKS = np.round(np.arange(1357.0, 1363.0 + 1e-9, 1.5), 10)
 MAP_SHIFTS = np.round(np.arange(-80, 81) * 0.1, 10)
 
 
-def pair_conicity(table: ContactTable, amplitudes=None, *, method: str = "reference",
-                  tg_minus_sr: float | None = None, reference_amplitude_mm: float | None = None,
-                  regression_step: float | None = None, e0: float | None = None) -> tuple[ConicityResult, list]:
+@renamed(amplitudes="amplitudes_mm [mm]", tg_minus_sr="tg_minus_sr_mm [mm]",
+         regression_step="regression_step_mm [mm]", e0="e0_mm [mm]")
+def pair_conicity(table: ContactTable, amplitudes_mm=None, *, method: str = "reference",
+                  tg_minus_sr_mm: float | None = None, reference_amplitude_mm: float | None = None,
+                  regression_step_mm: float | None = None, e0_mm: float | None = None) -> tuple[ConicityResult, list]:
     """Conicity function of a contact table with the reference amplitude from the setup's play
     (:func:`wrprofile.conicity.conicity_of`), and the notes as a list.
 
     The lateral play ``TG − SR`` [mm] is measured on the setup
-    (:func:`wrprofile.assembly.lateral_play`) unless ``tg_minus_sr`` or
+    (:func:`wrprofile.assembly.lateral_play`) unless ``tg_minus_sr_mm`` or
     ``reference_amplitude_mm`` is given; it sets the reference amplitude by the EN 14363 /
     TSI rule (:func:`wrprofile.conicity.reference_amplitude`).  Where it cannot be measured
     (a rail without a gauge point) 3 mm is assumed and a note says so.
@@ -75,13 +78,13 @@ def pair_conicity(table: ContactTable, amplitudes=None, *, method: str = "refere
     ----------
     table : ContactTable
         With its setup (``r0``, ``e0`` and the play come from it).
-    amplitudes : array_like, optional
+    amplitudes_mm : array_like, optional
         [mm]; default :func:`wrprofile.conicity.default_amplitudes`.
-    method, regression_step
+    method, regression_step_mm
         As for :func:`wrprofile.conicity.conicity_function`.
-    tg_minus_sr, reference_amplitude_mm : float, optional
+    tg_minus_sr_mm, reference_amplitude_mm : float, optional
         [mm]
-    e0 : float, optional
+    e0_mm : float, optional
         Half distance of the contact points for Klingel [mm] (default the setup's).
 
     Returns
@@ -92,12 +95,12 @@ def pair_conicity(table: ContactTable, amplitudes=None, *, method: str = "refere
     from wrprofile.conicity import conicity_of, setup_lateral_play
 
     notes = []
-    if tg_minus_sr is None and reference_amplitude_mm is None and table.setup is not None:
+    if tg_minus_sr_mm is None and reference_amplitude_mm is None and table.setup is not None:
         _, note = setup_lateral_play(table.setup)
         if note:
             notes.append(note)
-    res = conicity_of(table, amplitudes, method=method, tg_minus_sr=tg_minus_sr,
-                      reference_amplitude_mm=reference_amplitude_mm, regression_step=regression_step, e0=e0)
+    res = conicity_of(table, amplitudes_mm, method=method, tg_minus_sr_mm=tg_minus_sr_mm,
+                      reference_amplitude_mm=reference_amplitude_mm, regression_step_mm=regression_step_mm, e0_mm=e0_mm)
     return res, notes
 
 
@@ -206,8 +209,10 @@ def _num(v):
     return v if math.isfinite(v) else None
 
 
-def analyse_pair(table: ContactTable, *, wheel_load: float = DEFAULT_WHEEL_LOAD,
-                 curve_radius: float = DEFAULT_CURVE_RADIUS, tg_minus_sr: float | None = None,
+@renamed(wheel_load="wheel_load_n [N]", curve_radius="curve_radius_mm [mm] (500 m = 500000)",
+         tg_minus_sr="tg_minus_sr_mm [mm]")
+def analyse_pair(table: ContactTable, *, wheel_load_n: float = DEFAULT_WHEEL_LOAD,
+                 curve_radius_mm: float = DEFAULT_CURVE_RADIUS, tg_minus_sr_mm: float | None = None,
                  reference_amplitude_mm: float | None = None) -> PairAnalysis:
     """All the values of one pair from its contact table (see the module docstring).
 
@@ -215,11 +220,11 @@ def analyse_pair(table: ContactTable, *, wheel_load: float = DEFAULT_WHEEL_LOAD,
     ----------
     table : ContactTable
         Contact per shift, with its setup (``contact_table(setup, y)``).
-    wheel_load : float
+    wheel_load_n : float
         Vertical wheel load ``Q`` for Hertz [N] (default :data:`DEFAULT_WHEEL_LOAD`).
-    curve_radius : float
+    curve_radius_mm : float
         Reference curve for the radial-steering values [mm] (default 500 m).
-    tg_minus_sr, reference_amplitude_mm : float, optional
+    tg_minus_sr_mm, reference_amplitude_mm : float, optional
         Override the reference amplitude rule's input (:func:`pair_conicity`) [mm].
 
     Returns
@@ -234,28 +239,28 @@ def analyse_pair(table: ContactTable, *, wheel_load: float = DEFAULT_WHEEL_LOAD,
     caught = []
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
-        res, notes = pair_conicity(table, tg_minus_sr=tg_minus_sr, reference_amplitude_mm=reference_amplitude_mm)
+        res, notes = pair_conicity(table, tg_minus_sr_mm=tg_minus_sr_mm, reference_amplitude_mm=reference_amplitude_mm)
         others = {}
         for m in METHODS:
             if m == "reference":
                 continue
-            others[m], _ = pair_conicity(table, method=m, tg_minus_sr=tg_minus_sr,
+            others[m], _ = pair_conicity(table, method=m, tg_minus_sr_mm=tg_minus_sr_mm,
                                          reference_amplitude_mm=reference_amplitude_mm)
-        curving = {side: curving_from_table(table, curve_radius, outer_rail=side) for side in ("right", "left")}
-        hertz = hertz_along_table(table, wheel_load)
+        curving = {side: curving_from_table(table, curve_radius_mm, outer_rail=side) for side in ("right", "left")}
+        hertz = hertz_along_table(table, wheel_load_n)
     for w in rec:
         msg = str(w.message)
         if msg not in caught:
             caught.append(msg)
     try:
-        play = lateral_play(table.setup) if tg_minus_sr is None else float(tg_minus_sr)
+        play = lateral_play(table.setup) if tg_minus_sr_mm is None else float(tg_minus_sr_mm)
     except WrProfileError:
         play = math.nan
     unconfirmed = list(res.unconfirmed)
     for r in others.values():
         unconfirmed += [u for u in r.unconfirmed if u not in unconfirmed]
     return PairAnalysis(table=table, conicity=res, methods=others, curving=curving, hertz=hertz,
-                        wheel_load=float(wheel_load), curve_radius=float(curve_radius), lateral_play=play,
+                        wheel_load=float(wheel_load_n), curve_radius=float(curve_radius_mm), lateral_play=play,
                         notes=tuple(notes), unconfirmed=tuple(unconfirmed), warnings=tuple(caught))
 
 
@@ -348,7 +353,7 @@ def conicity_map(setup: Setup, gauges=None, flange_backs=None, *, y=None, roll: 
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     t = contact_table(s, y, roll=roll, tolerance=tolerance)
-                    res, _ = pair_conicity(t, amplitudes=[1.0])
+                    res, _ = pair_conicity(t, amplitudes_mm=[1.0])
                 tg[i, j] = res.tan_gamma_e_reference
                 ref[i, j] = res.reference_amplitude
                 try:

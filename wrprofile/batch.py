@@ -492,7 +492,7 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
     amps = amps[amps <= max_supported_amplitude(dr) + 1e-9]  # no warning for what the shift range cannot reach
     if amps.size == 0:
         amps = default_amplitudes()[:1]
-    res = conicity_function(dr, amps, tg_minus_sr=play, r0=setup.r0, e0=setup.e0)
+    res = conicity_function(dr, amps, tg_minus_sr_mm=play, r0_mm=setup.r0, e0_mm=setup.e0)
     for a, col in AMPLITUDE_COLUMNS.items():
         k = int(np.argmin(np.abs(res.amplitude - a)))
         row[col] = _num(res.tan_gamma_e[k]) if abs(res.amplitude[k] - a) < 1e-9 else None

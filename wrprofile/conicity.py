@@ -73,6 +73,7 @@ from wrprofile._display import Display
 from wrprofile.curving import klingel_frequency, klingel_wavelength
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, OutsideValidityWarning, UnconfirmedMethodWarning
+from wrprofile._units import renamed
 
 __all__ = [
     "conicity_of",
@@ -362,7 +363,8 @@ def max_supported_amplitude(delta_r: DeltaRFunction) -> float:
     return _max_amplitude(_as_pieces(delta_r))
 
 
-def turning_points(delta_r: DeltaRFunction, amplitude) -> tuple[np.ndarray, np.ndarray]:
+@renamed(amplitude="amplitude_mm [mm]")
+def turning_points(delta_r: DeltaRFunction, amplitude_mm) -> tuple[np.ndarray, np.ndarray]:
     """Turning points ``y− < y+`` of the oscillation of amplitude ``ŷ``.
 
     ``y+ − y− = 2ŷ`` and ``S(y−) = S(y+)`` with ``S = ∫ Δr dy`` (``docs/methods.md``
@@ -374,18 +376,18 @@ def turning_points(delta_r: DeltaRFunction, amplitude) -> tuple[np.ndarray, np.n
     ----------
     delta_r : DeltaRFunction
         Δr(y) = r_right − r_left [mm].
-    amplitude : array_like
+    amplitude_mm : array_like
         Amplitudes ``ŷ`` [mm], positive.
 
     Returns
     -------
     y_minus, y_plus : ndarray
-        Turning points [mm], shaped like ``amplitude``; NaN (with an
+        Turning points [mm], shaped like ``amplitude_mm``; NaN (with an
         :class:`~wrprofile.errors.OutsideValidityWarning`) where the table does not
         support the amplitude.
     """
     p = _as_pieces(delta_r)
-    a = _amplitudes(amplitude)
+    a = _amplitudes(amplitude_mm)
     flat = a.ravel()
     c, ok = _turning(p, flat)
     _warn_unsupported(p, flat, ok, "turning points")
@@ -688,14 +690,15 @@ def _evaluate(p: _Pieces, a: np.ndarray, opt: _Options):
     return out, c, ok, invalid
 
 
+@renamed(amplitude="amplitude_mm [mm]", regression_step="regression_step_mm [mm]")
 def equivalent_conicity(
     delta_r: DeltaRFunction,
-    amplitude,
+    amplitude_mm,
     *,
     method: Method = "reference",
     integration: Integration = "closed-form",
     n_theta: int = 4000,
-    regression_step: float | None = None,
+    regression_step_mm: float | None = None,
 ) -> np.ndarray:
     """Equivalent conicity ``tan γe(ŷ)`` [-] of a Δr function.
 
@@ -704,7 +707,7 @@ def equivalent_conicity(
     delta_r : DeltaRFunction
         Rolling-radius difference ``Δr(y) = r_right − r_left`` [mm] with explicit
         jumps (``docs/methods.md`` §1.2 sign convention: rising with ``y``).
-    amplitude : array_like
+    amplitude_mm : array_like
         Amplitudes ``ŷ`` [mm] (turning-point definition, ``docs/methods.md`` §3.2).
     method : {"reference", "harmonic", "regression", "regression-weighted", "quick"}
         See :data:`METHODS` and the module docstring.  The two regression variants
@@ -716,14 +719,14 @@ def equivalent_conicity(
         (``docs/methods.md`` §3.2: about 4000 points give 1e-4).
     n_theta : int
         Number of θ points of ``"sine-substitution"``.
-    regression_step : float, optional
-        ``"regression"`` only: fit through Δr sampled every ``regression_step`` [mm]
+    regression_step_mm : float, optional
+        ``"regression"`` only: fit through Δr sampled every ``regression_step_mm`` [mm]
         from the centre instead of the continuous least-squares fit (default).
 
     Returns
     -------
     ndarray
-        ``tan γe`` shaped like ``amplitude``; NaN with an
+        ``tan γe`` shaped like ``amplitude_mm``; NaN with an
         :class:`~wrprofile.errors.OutsideValidityWarning` where the table does not
         support the amplitude or no oscillation of that amplitude exists (Δr so
         non-monotone that the wheelset turns back earlier).  0 where Δr vanishes over
@@ -744,11 +747,11 @@ def equivalent_conicity(
     >>> round(float(equivalent_conicity(cone, 3.0)), 12)
     0.15
     """
-    opt = _options(method, integration, n_theta, regression_step)
+    opt = _options(method, integration, n_theta, regression_step_mm)
     if method in _UNCONFIRMED_METHODS:
         warnings.warn(_UNCONFIRMED_METHODS[method], UnconfirmedMethodWarning, stacklevel=2)
     p = _as_pieces(delta_r)
-    a = _amplitudes(amplitude)
+    a = _amplitudes(amplitude_mm)
     flat = a.ravel()
     out, _, ok, invalid = _evaluate(p, flat, opt)
     _warn_unsupported(p, flat, ok, f"equivalent conicity ({method})")
@@ -771,7 +774,8 @@ def _warn_invalid(p: _Pieces, a, invalid) -> None:
 
 
 # --------------------------------------------------------------------------- derived values
-def reference_amplitude(tg_minus_sr: float) -> float:
+@renamed(tg_minus_sr="tg_minus_sr_mm [mm]")
+def reference_amplitude(tg_minus_sr_mm: float) -> float:
     """Reference amplitude ``ŷ`` [mm] of EN 14363 / the TSIs from the lateral play.
 
     ``ŷ = 3`` if ``TG − SR ≥ 7``; ``ŷ = ((TG − SR) − 1)/2`` if ``5 ≤ TG − SR < 7``;
@@ -780,7 +784,7 @@ def reference_amplitude(tg_minus_sr: float) -> float:
 
     Parameters
     ----------
-    tg_minus_sr : float
+    tg_minus_sr_mm : float
         Track gauge minus the distance between the active faces,
         ``SR = B + Sd_left + Sd_right`` [mm] (``docs/methods.md`` §1.4).
 
@@ -795,13 +799,13 @@ def reference_amplitude(tg_minus_sr: float) -> float:
         Non-finite or negative play.
     """
     try:
-        g = float(tg_minus_sr)
+        g = float(tg_minus_sr_mm)
     except (TypeError, ValueError):
         g = float("nan")
     if not np.isfinite(g) or g < 0:
         raise ConicityError(
             f"TG - SR must be a finite, non-negative lateral play [mm], got "
-            f"{g if np.isfinite(g) or isinstance(tg_minus_sr, (int, float, np.floating)) else tg_minus_sr!r}; "
+            f"{g if np.isfinite(g) or isinstance(tg_minus_sr_mm, (int, float, np.floating)) else tg_minus_sr_mm!r}; "
             "check the gauge and the flange thicknesses"
         )
     if g >= 7.0:
@@ -948,10 +952,11 @@ class ConicityResult(Display):
         conf.setflags(write=False)
         object.__setattr__(self, "conformal", conf)
 
-    def frequency(self, speed) -> np.ndarray:
-        """Klingel frequency ``f = v / L`` per amplitude [Hz] at ``speed`` [mm/s]
+    @renamed(speed="speed_mm_s [mm/s]")
+    def frequency(self, speed_mm_s) -> np.ndarray:
+        """Klingel frequency ``f = v / L`` per amplitude [Hz] at ``speed_mm_s`` [mm/s]
         (:func:`wrprofile.curving.klingel_frequency`; 1 km/h = 1000/3.6 mm/s)."""
-        return klingel_frequency(self.wavelength, speed)
+        return klingel_frequency(self.wavelength, speed_mm_s)
 
     def to_dataframe(self):
         """One row per amplitude, unit-suffixed columns (pandas imported here, at the edge)."""
@@ -974,36 +979,38 @@ def default_amplitudes() -> np.ndarray:
     return np.round(np.arange(0.5, 8.0 + 0.05, 0.1), 10)
 
 
+@renamed(amplitudes="amplitudes_mm [mm]", regression_step="regression_step_mm [mm]",
+         tg_minus_sr="tg_minus_sr_mm [mm]", r0="r0_mm [mm]", e0="e0_mm [mm]")
 def conicity_function(
     delta_r: DeltaRFunction,
-    amplitudes=None,
+    amplitudes_mm=None,
     *,
     method: Method = "reference",
     integration: Integration = "closed-form",
-    regression_step: float | None = None,
-    tg_minus_sr: float | None = None,
+    regression_step_mm: float | None = None,
+    tg_minus_sr_mm: float | None = None,
     reference_amplitude_mm: float | None = None,
-    r0: float = 460.0,
-    e0: float = 750.0,
+    r0_mm: float = 460.0,
+    e0_mm: float = 750.0,
 ) -> ConicityResult:
-    """The conicity function over ``amplitudes`` and the values derived from it (``docs/methods.md`` §3.6).
+    """The conicity function over ``amplitudes_mm`` and the values derived from it (``docs/methods.md`` §3.6).
 
     Parameters
     ----------
     delta_r : DeltaRFunction
         Δr(y) [mm].
-    amplitudes : array_like, optional
+    amplitudes_mm : array_like, optional
         Amplitudes [mm]; default :func:`default_amplitudes` (0.5 … 8.0 mm, 0.1 mm).
-    method, integration, regression_step
+    method, integration, regression_step_mm
         As for :func:`equivalent_conicity`.
-    tg_minus_sr : float, optional
+    tg_minus_sr_mm : float, optional
         Lateral play ``TG − SR`` [mm] for :func:`reference_amplitude`.
     reference_amplitude_mm : float, optional
-        Reference amplitude given directly [mm] (overrides ``tg_minus_sr``); one larger
+        Reference amplitude given directly [mm] (overrides ``tg_minus_sr_mm``); one larger
         than the table supports (:func:`max_supported_amplitude`) raises
         ``ConicityError`` (its value would be NaN).  With neither, 3 mm is assumed (the rule's value for ``TG − SR ≥ 7 mm``) and
         ``reference_amplitude_basis`` says so.
-    r0, e0 : float
+    r0_mm, e0_mm : float
         Nominal rolling radius and half contact distance for Klingel [mm]; for unequal
         wheels pass the mean radius.
 
@@ -1011,10 +1018,10 @@ def conicity_function(
     -------
     ConicityResult
     """
-    opt = _options(method, integration, 4000, regression_step)
-    amplitudes = default_amplitudes() if amplitudes is None else amplitudes
+    opt = _options(method, integration, 4000, regression_step_mm)
+    amplitudes_mm = default_amplitudes() if amplitudes_mm is None else amplitudes_mm
     p = _as_pieces(delta_r)
-    a = _amplitudes(amplitudes).ravel()
+    a = _amplitudes(amplitudes_mm).ravel()
     unconfirmed = []
     if method in _UNCONFIRMED_METHODS:
         warnings.warn(_UNCONFIRMED_METHODS[method], UnconfirmedMethodWarning, stacklevel=2)
@@ -1032,9 +1039,9 @@ def conicity_function(
                 "or widen the lateral shifts of the Δr table"
             )
         basis = f"given: {ref:g} mm"
-    elif tg_minus_sr is not None:
-        ref = reference_amplitude(tg_minus_sr)
-        basis = f"TG - SR = {float(tg_minus_sr):.3f} mm -> {ref:g} mm ({REFERENCE_AMPLITUDE_RULE})"
+    elif tg_minus_sr_mm is not None:
+        ref = reference_amplitude(tg_minus_sr_mm)
+        basis = f"TG - SR = {float(tg_minus_sr_mm):.3f} mm -> {ref:g} mm ({REFERENCE_AMPLITUDE_RULE})"
         unconfirmed.append(f"reference amplitude: {REFERENCE_AMPLITUDE_RULE}")
     else:
         ref = 3.0
@@ -1061,9 +1068,9 @@ def conicity_function(
         jump_y=delta_r.jump_y,
         jump_step=np.asarray(delta_r.jump_after, dtype=float) - np.asarray(delta_r.jump_before, dtype=float),
         max_amplitude=_max_amplitude(p),
-        r0=float(r0),
-        e0=float(e0),
-        wavelength=_wavelength(tg, r0, e0),
+        r0=float(r0_mm),
+        e0=float(e0_mm),
+        wavelength=_wavelength(tg, r0_mm, e0_mm),
         unconfirmed=tuple(unconfirmed),
         source=delta_r.source,
         conformal=_conformal_amplitudes(delta_r, centre - a, centre + a),
@@ -1089,17 +1096,19 @@ def setup_lateral_play(setup) -> tuple[float | None, str | None]:
         return None, f"TG - SR could not be measured ({exc}); 3 mm assumed"
 
 
+@renamed(amplitudes="amplitudes_mm [mm]", tg_minus_sr="tg_minus_sr_mm [mm]",
+         regression_step="regression_step_mm [mm]", e0="e0_mm [mm]")
 def conicity_of(
     pair,
-    amplitudes=None,
+    amplitudes_mm=None,
     *,
     method: Method = "reference",
     y=None,
     roll: bool = True,
-    tg_minus_sr: float | None = None,
+    tg_minus_sr_mm: float | None = None,
     reference_amplitude_mm: float | None = None,
-    regression_step: float | None = None,
-    e0: float | None = None,
+    regression_step_mm: float | None = None,
+    e0_mm: float | None = None,
 ) -> ConicityResult:
     """The equivalent-conicity function of a wheel/rail pair in one call (EN 15302).
 
@@ -1112,7 +1121,7 @@ def conicity_of(
     ----------
     pair : Setup or ContactTable
         A setup (``Setup.from_profiles("S1002", "60E1")``) or its contact table.
-    amplitudes : array_like, optional
+    amplitudes_mm : array_like, optional
         Amplitudes [mm] (default :func:`default_amplitudes`).
     method : str
         One of :data:`METHODS` (default the reference method of EN 15302).
@@ -1120,15 +1129,15 @@ def conicity_of(
         Lateral shifts of the contact table for a setup [mm] (default -10 … 10 mm, 0.1 mm).
     roll : bool
         Solve the wheelset roll (default) or lower each wheel alone.
-    tg_minus_sr : float, optional
+    tg_minus_sr_mm : float, optional
         Lateral play [mm]; default: measured from the setup (gauge points and flange
         thicknesses).  Where it cannot be measured 3 mm is assumed and the result's
         ``reference_amplitude_basis`` says why.
     reference_amplitude_mm : float, optional
         Reference amplitude given directly [mm] (overrides the rule).
-    regression_step : float, optional
+    regression_step_mm : float, optional
         ``method="regression"`` only: see :func:`equivalent_conicity` [mm].
-    e0 : float, optional
+    e0_mm : float, optional
         Half distance of the nominal contact points for Klingel [mm] (default the setup's).
 
     Returns
@@ -1159,13 +1168,13 @@ def conicity_of(
                             "function use conicity_function()")
     setup = table.setup
     note = None
-    if tg_minus_sr is None and reference_amplitude_mm is None and setup is not None:
-        tg_minus_sr, note = setup_lateral_play(setup)
+    if tg_minus_sr_mm is None and reference_amplitude_mm is None and setup is not None:
+        tg_minus_sr_mm, note = setup_lateral_play(setup)
     r0 = setup.r0 if setup is not None else 460.0
-    e0 = (setup.e0 if setup is not None else 750.0) if e0 is None else e0
-    res = conicity_function(table.delta_r_function(), amplitudes, method=method, tg_minus_sr=tg_minus_sr,
-                            reference_amplitude_mm=reference_amplitude_mm, regression_step=regression_step,
-                            r0=r0, e0=e0)
+    e0_mm = (setup.e0 if setup is not None else 750.0) if e0_mm is None else e0_mm
+    res = conicity_function(table.delta_r_function(), amplitudes_mm, method=method, tg_minus_sr_mm=tg_minus_sr_mm,
+                            reference_amplitude_mm=reference_amplitude_mm, regression_step_mm=regression_step_mm,
+                            r0_mm=r0, e0_mm=e0_mm)
     if note:
         res = replace(res, reference_amplitude_basis=f"{res.reference_amplitude_basis}; {note}")
     return res

@@ -60,6 +60,7 @@ from typing import Literal
 import numpy as np
 
 from wrprofile._arrays import readonly
+from wrprofile._units import renamed
 from wrprofile.errors import CreepError
 from wrprofile.hertz import (
     HertzFlag,
@@ -185,8 +186,9 @@ def kalker_table() -> dict[str, np.ndarray]:
     return out
 
 
-def combined_shear_modulus(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                           young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
+@renamed(young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
+def combined_shear_modulus(young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                           young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
     """Combined shear modulus ``2/G = 1/G1 + 1/G2`` with ``Gi = Ei / (2 (1 + νi))`` [MPa].
 
     Kalker's linear theory is exact for quasi-identical materials; for dissimilar ones the combined
@@ -194,21 +196,22 @@ def combined_shear_modulus(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_
 
     Parameters
     ----------
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-].
     """
-    _check_material(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    g1 = young_wheel / (2.0 * (1.0 + poisson_wheel))
-    g2 = young_rail / (2.0 * (1.0 + poisson_rail))
+    _check_material(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    g1 = young_wheel_mpa / (2.0 * (1.0 + poisson_wheel))
+    g2 = young_rail_mpa / (2.0 * (1.0 + poisson_rail))
     return 2.0 / (1.0 / g1 + 1.0 / g2)
 
 
-def combined_poisson_ratio(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                           young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
+@renamed(young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
+def combined_poisson_ratio(young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                           young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
     """Combined Poisson ratio ``ν = (G/2) (ν1/G1 + ν2/G2)`` [-] (Kalker 1990; Johnson 1985, ch. 8)."""
-    _check_material(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    g1 = young_wheel / (2.0 * (1.0 + poisson_wheel))
-    g2 = young_rail / (2.0 * (1.0 + poisson_rail))
+    _check_material(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    g1 = young_wheel_mpa / (2.0 * (1.0 + poisson_wheel))
+    g2 = young_rail_mpa / (2.0 * (1.0 + poisson_rail))
     g = 2.0 / (1.0 / g1 + 1.0 / g2)
     return 0.5 * g * (poisson_wheel / g1 + poisson_rail / g2)
 
@@ -524,17 +527,19 @@ class CreepResult:
         return pd.DataFrame({k: np.broadcast_to(v, (size,)) if v.size == 1 else v for k, v in cols.items()})
 
 
-def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepage=0.0, spin_creepage=0.0, *,
-                  friction, young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                  young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
+@renamed(normal_force="normal_force_n [N]", a="a_mm [mm]", b="b_mm [mm]", young_wheel="young_wheel_mpa [MPa]",
+         young_rail="young_rail_mpa [MPa]")
+def creep_contact(normal_force_n, a_mm, b_mm, longitudinal_creepage=0.0, lateral_creepage=0.0, spin_creepage=0.0, *,
+                  friction, young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                  young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
                   method: SaturationMethod = "shen-hedrick-elkins", flag=0) -> CreepResult:
     """Steps 1–4 for given Hertz semi-axes and creepages (vectorised).
 
     Parameters
     ----------
-    normal_force : array_like
+    normal_force_n : array_like
         ``N`` [N], positive.
-    a, b : array_like
+    a_mm, b_mm : array_like
         Hertz semi-axes in the rolling direction and laterally [mm], positive
         (e.g. from :func:`wrprofile.hertz.hertz_contact`).
     longitudinal_creepage, lateral_creepage : array_like
@@ -543,7 +548,7 @@ def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepag
         ``φ`` [1/mm].
     friction : float
         ``μ`` [-].
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-] (default steel, 210000 MPa and 0.3).
     method : {"shen-hedrick-elkins"}
         Friction-bound rule.
@@ -555,12 +560,12 @@ def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepag
     CreepResult
     """
     mu = _check_friction(friction)
-    G = combined_shear_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    nu = combined_poisson_ratio(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    N = np.asarray(normal_force, dtype=float)
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    return _creep(N, a, b, np.asarray(longitudinal_creepage, dtype=float), np.asarray(lateral_creepage, dtype=float),
+    G = combined_shear_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    nu = combined_poisson_ratio(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    N = np.asarray(normal_force_n, dtype=float)
+    a_mm = np.asarray(a_mm, dtype=float)
+    b_mm = np.asarray(b_mm, dtype=float)
+    return _creep(N, a_mm, b_mm, np.asarray(longitudinal_creepage, dtype=float), np.asarray(lateral_creepage, dtype=float),
                   np.asarray(spin_creepage, dtype=float), G, nu, mu, method, np.asarray(flag, dtype=np.int64),
                   strict=True)
 
@@ -756,15 +761,18 @@ class CreepTableResult:
         return pd.DataFrame(self.columns())
 
 
-def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, wheel_load_right=None,
-                      young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                      young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
+@renamed(wheel_load="wheel_load_n [N]", wheel_load_right="wheel_load_right_n [N]",
+         young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]",
+         flange_threshold="flange_threshold_rad [rad]")
+def creep_along_table(table, wheel_load_n, state: WheelsetState, *, friction, wheel_load_right_n=None,
+                      young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                      young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
                       hertz_method="table", method: SaturationMethod = "shen-hedrick-elkins",
                       **hertz_options) -> CreepTableResult:
     """Kalker's coefficients, creepages, linear and saturated forces for every shift and contact point.
 
     The Hertz patches come from :func:`wrprofile.hertz.hertz_along_table` (same wheel loads,
-    materials and options, e.g. ``flange_threshold``, ``curvature_tolerance``, ``load_sharing``),
+    materials and options, e.g. ``flange_threshold_rad``, ``curvature_tolerance``, ``load_sharing``),
     and every result inherits its validity flags (:class:`CreepFlag`); the Hertz numbers are kept on
     flagged rows (``invalid="keep"``) so the creep numbers are given there too, flagged.  The
     creepages follow from ``state`` (:func:`wheelset_creepages`).
@@ -773,14 +781,14 @@ def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, whee
     ----------
     table : wrprofile.contact.ContactTable
         Contact geometry per shift, with its setup.
-    wheel_load : float or array_like
+    wheel_load_n : float or array_like
         Vertical wheel load ``Q`` of the left wheel (and the right one unless
         ``wheel_load_right`` is given) [N]; ``N = Q / cos γ`` as in Hertz.
     state : WheelsetState
         Speed, yaw angle, lateral velocity, curve.
     friction : float
         ``μ`` [-].
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-].
     hertz_method : str
         Hertz coefficient method (``wrprofile.hertz.HERTZ_METHODS``).
@@ -794,11 +802,11 @@ def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, whee
     if not isinstance(state, WheelsetState):
         raise CreepError(f"state must be a WheelsetState, not {type(state).__name__}")
     mu = _check_friction(friction)
-    G = combined_shear_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    nu = combined_poisson_ratio(young_wheel, poisson_wheel, young_rail, poisson_rail)
+    G = combined_shear_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    nu = combined_poisson_ratio(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
     hertz_options.setdefault("invalid", "keep")
-    hz = hertz_along_table(table, wheel_load, wheel_load_right=wheel_load_right, young_wheel=young_wheel,
-                           poisson_wheel=poisson_wheel, young_rail=young_rail, poisson_rail=poisson_rail,
+    hz = hertz_along_table(table, wheel_load_n, wheel_load_right_n=wheel_load_right_n, young_wheel_mpa=young_wheel_mpa,
+                           poisson_wheel=poisson_wheel, young_rail_mpa=young_rail_mpa, poisson_rail=poisson_rail,
                            method=hertz_method, friction=mu, **hertz_options)
     creep = wheelset_creepages(table, state)
     results = {}

@@ -504,7 +504,7 @@ def klingel_frequency(wavelength_mm, speed_mm_s) -> np.ndarray:
     """
     v = np.asarray(speed_mm_s, dtype=float)
     if not np.all(np.isfinite(v) & (v >= 0)):
-        raise SetupError(f"speed {speed} mm/s: it must be a finite number ≥ 0")
+        raise SetupError(f"speed {speed_mm_s} mm/s: it must be a finite number ≥ 0")
     with np.errstate(invalid="ignore", divide="ignore"):
         return v / np.asarray(wavelength_mm, dtype=float)
 

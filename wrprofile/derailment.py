@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wrprofile._units import refuse_renamed
+from wrprofile._units import renamed
 from wrprofile.errors import SetupError, SignalError
 from wrprofile._arrays import readonly as _ro
 
@@ -95,12 +95,13 @@ def _check_angle_friction(flange_angle, friction) -> tuple[np.ndarray, np.ndarra
     return beta, mu
 
 
-def nadal_limit(flange_angle, friction) -> np.ndarray:
+@renamed(flange_angle="flange_angle_rad [rad]")
+def nadal_limit(flange_angle_rad, friction) -> np.ndarray:
     """Nadal's single-wheel flange-climbing limit ``(tan β − μ)/(1 + μ tan β)`` [-] (``docs/methods.md`` §6).
 
     Parameters
     ----------
-    flange_angle : array_like
+    flange_angle_rad : array_like
         ``β``, flange contact angle to the horizontal [rad]; ``0 < β < π/2``.
     friction : array_like
         ``μ`` at the flange [-]; ``0 ≤ μ ≤ 1`` (:data:`MAX_FRICTION`).
@@ -121,17 +122,18 @@ def nadal_limit(flange_angle, friction) -> np.ndarray:
     >>> round(float(nadal_limit(math.radians(70), 0.35)), 3)
     1.222
     """
-    beta, mu = _check_angle_friction(flange_angle, friction)
+    beta, mu = _check_angle_friction(flange_angle_rad, friction)
     t = np.tan(beta)
     return (t - mu) / (1.0 + mu * t)
 
 
-def weinstock_limit(flange_angle, friction) -> np.ndarray:
+@renamed(flange_angle="flange_angle_rad [rad]")
+def weinstock_limit(flange_angle_rad, friction) -> np.ndarray:
     """Weinstock's axle-sum limit ``(Y/Q)_Nadal + μ`` [-] (``docs/methods.md`` §6).
 
     Parameters
     ----------
-    flange_angle : array_like
+    flange_angle_rad : array_like
         ``β`` [rad].
     friction : array_like
         ``μ`` [-].
@@ -141,11 +143,12 @@ def weinstock_limit(flange_angle, friction) -> np.ndarray:
     >>> round(float(weinstock_limit(math.radians(70), 0.35)), 3)
     1.572
     """
-    _, mu = _check_angle_friction(flange_angle, friction)
-    return nadal_limit(flange_angle, friction) + mu
+    _, mu = _check_angle_friction(flange_angle_rad, friction)
+    return nadal_limit(flange_angle_rad, friction) + mu
 
 
-def holds_no_lateral_force(flange_angle, friction) -> np.ndarray:
+@renamed(flange_angle="flange_angle_rad [rad]")
+def holds_no_lateral_force(flange_angle_rad, friction) -> np.ndarray:
     """Where the Nadal limit is ≤ 0, i.e. ``β ≤ atan μ`` (:data:`NO_LATERAL_HOLD_NOTE`).
 
     ``(Y/Q)_lim = tan(β − atan μ)`` (``docs/methods.md`` §6) is ≤ 0 exactly when the friction
@@ -154,7 +157,7 @@ def holds_no_lateral_force(flange_angle, friction) -> np.ndarray:
 
     Parameters
     ----------
-    flange_angle : array_like
+    flange_angle_rad : array_like
         ``β`` [rad].
     friction : array_like
         ``μ`` [-].
@@ -163,7 +166,7 @@ def holds_no_lateral_force(flange_angle, friction) -> np.ndarray:
     -------
     ndarray of bool
     """
-    beta, mu = _check_angle_friction(flange_angle, friction)
+    beta, mu = _check_angle_friction(flange_angle_rad, friction)
     return np.tan(beta) <= mu
 
 
@@ -275,8 +278,10 @@ def _forces(name_y, y, name_q, q) -> tuple[np.ndarray, np.ndarray]:
     return Y, Q
 
 
-def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=None, *, flange_angle, friction,
-               **renamed) -> AxleCheck:
+@renamed(flange_angle="flange_angle_rad [rad]", **{k: f"{k}_n [N]" for k in ("y_flanging", "q_flanging", "y_other",
+                                                                             "q_other")})
+def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=None, *, flange_angle_rad,
+               friction) -> AxleCheck:
     """Check the wheel forces of an axle against Nadal and Weinstock (``docs/methods.md`` §6).
 
     Parameters
@@ -287,7 +292,7 @@ def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=N
     y_other_n, q_other_n : array_like, optional
         Lateral and vertical force of the other (non-flanging) wheel of the axle [N]; both
         or neither.  The Weinstock sum uses ``|Y_n/Q_n|``.
-    flange_angle : array_like
+    flange_angle_rad : array_like
         ``β`` [rad].
     friction : array_like
         ``μ`` [-].
@@ -308,15 +313,14 @@ def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=N
     ``docs/methods.md`` §6: ``Y_f = 70 kN, Q_f = 75 kN, Y_n = 25 kN, Q_n = 90 kN``, ``β = 70°``,
     ``μ = 0.35``:
 
-    >>> c = check_axle(70e3, 75e3, 25e3, 90e3, flange_angle=math.radians(70), friction=0.35)
+    >>> c = check_axle(70e3, 75e3, 25e3, 90e3, flange_angle_rad=math.radians(70), friction=0.35)
     >>> round(float(c.yq_flanging), 2), round(float(c.axle_sum), 2), bool(c.weinstock_exceeded)
     (0.93, 1.21, False)
     """
-    refuse_renamed("check_axle", renamed, {k: f"{k}_n [N]" for k in ("y_flanging", "q_flanging", "y_other", "q_other")})
     if y_flanging_n is None or q_flanging_n is None:
         raise SignalError("check_axle(): give the forces of the flanging wheel, y_flanging_n and q_flanging_n [N]")
-    nadal = nadal_limit(flange_angle, friction)
-    weinstock = weinstock_limit(flange_angle, friction)
+    nadal = nadal_limit(flange_angle_rad, friction)
+    weinstock = weinstock_limit(flange_angle_rad, friction)
     Yf, Qf = _forces("y_flanging_n", y_flanging_n, "q_flanging_n", q_flanging_n)
     yq_f = Yf / Qf
     y_other, q_other = y_other_n, q_other_n
@@ -332,7 +336,7 @@ def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=N
     return AxleCheck(
         yq_flanging=yq_f, yq_other=yq_n, axle_sum=total, nadal_limit=nadal, weinstock_limit=weinstock,
         nadal_exceeded=yq_f > nadal, weinstock_exceeded=np.where(np.isfinite(total), total > weinstock, False),
-        flange_angle=np.asarray(flange_angle, dtype=float), friction=np.asarray(friction, dtype=float),
+        flange_angle=np.asarray(flange_angle_rad, dtype=float), friction=np.asarray(friction, dtype=float),
     )
 
 
@@ -379,12 +383,13 @@ class LimitTable:
         })
 
 
-def limit_table(flange_angles=None, frictions=None) -> LimitTable:
+@renamed(flange_angles="flange_angles_rad [rad]")
+def limit_table(flange_angles_rad=None, frictions=None) -> LimitTable:
     """Nadal and Weinstock limits for ``β = 20…80°`` and ``μ = 0.1…0.5`` (``docs/methods.md`` §6).
 
     Parameters
     ----------
-    flange_angles : array_like, optional
+    flange_angles_rad : array_like, optional
         ``β`` [rad]; default 20° to 80° in 5° steps.
     frictions : array_like, optional
         ``μ`` [-]; default 0.10 to 0.50 in steps of 0.05.
@@ -393,8 +398,8 @@ def limit_table(flange_angles=None, frictions=None) -> LimitTable:
     -------
     LimitTable
     """
-    beta = np.radians(np.arange(20.0, 80.0 + 1e-9, 5.0)) if flange_angles is None else np.atleast_1d(
-        np.asarray(flange_angles, dtype=float))
+    beta = np.radians(np.arange(20.0, 80.0 + 1e-9, 5.0)) if flange_angles_rad is None else np.atleast_1d(
+        np.asarray(flange_angles_rad, dtype=float))
     mu = np.round(np.arange(0.10, 0.50 + 1e-9, 0.05), 10) if frictions is None else np.atleast_1d(
         np.asarray(frictions, dtype=float))
     B, M = np.meshgrid(beta, mu, indexing="ij")
@@ -567,6 +572,7 @@ _SCREEN_YQ_RENAMES = {
 }
 
 
+@renamed(**_SCREEN_YQ_RENAMES)
 def screen_yq(
     y_force_n,
     q_force_n,
@@ -579,7 +585,6 @@ def screen_yq(
     limit: float = DEFAULT_YQ_LIMIT,
     threshold: float | None = None,
     absolute: bool = False,
-    **renamed,
 ) -> YQScreening:
     """Screen a measured ``Y/Q`` signal the EN 14363 / UIC 518 way (``docs/methods.md`` §6).
 
@@ -633,7 +638,6 @@ def screen_yq(
     >>> round(r.mean_max, 2), r.passed
     (0.79, True)
     """
-    refuse_renamed("screen_yq", renamed, _SCREEN_YQ_RENAMES)
     Y = _series("Y", y_force_n, None)
     n = Y.size
     Q = _series("Q", q_force_n, n)

@@ -64,6 +64,7 @@ from wrprofile._display import Display
 from wrprofile.contact import FLANGE_ANGLE_THRESHOLD
 from wrprofile.errors import HertzError, OutsideValidityWarning
 from wrprofile._arrays import readonly
+from wrprofile._units import renamed
 
 __all__ = [
     "HertzMethod",
@@ -240,7 +241,8 @@ def _check_method(method: str) -> None:
 
 
 # ----------------------------------------------------------------------------- chain
-def curvature_sums(r_x1, r_y1, r_x2=np.inf, r_y2=np.inf) -> tuple[np.ndarray, np.ndarray]:
+@renamed(r_x1="r_x1_mm [mm]", r_y1="r_y1_mm [mm]", r_x2="r_x2_mm [mm]", r_y2="r_y2_mm [mm]")
+def curvature_sums(r_x1_mm, r_y1_mm, r_x2_mm=np.inf, r_y2_mm=np.inf) -> tuple[np.ndarray, np.ndarray]:
     """Curvature sums ``A`` (rolling direction) and ``B`` (lateral), ``docs/methods.md`` §5 step 1.
 
     ``A = ½ (1/r_x1 + 1/r_x2)``, ``B = ½ (1/r_y1 + 1/r_y2)`` for principal axes aligned
@@ -248,10 +250,10 @@ def curvature_sums(r_x1, r_y1, r_x2=np.inf, r_y2=np.inf) -> tuple[np.ndarray, np
 
     Parameters
     ----------
-    r_x1, r_y1 : array_like
+    r_x1_mm, r_y1_mm : array_like
         Wheel radii in the rolling direction and laterally, convex positive, concave
         negative, ``inf`` for a straight line [mm].
-    r_x2, r_y2 : array_like, optional
+    r_x2_mm, r_y2_mm : array_like, optional
         Rail radii in the rolling direction (``inf`` on tangent track) and laterally [mm].
 
     Returns
@@ -260,7 +262,7 @@ def curvature_sums(r_x1, r_y1, r_x2=np.inf, r_y2=np.inf) -> tuple[np.ndarray, np
         Curvature sums [1/mm].
     """
     with np.errstate(divide="ignore"):
-        inv = [1.0 / np.asarray(r, dtype=float) for r in (r_x1, r_x2, r_y1, r_y2)]
+        inv = [1.0 / np.asarray(r, dtype=float) for r in (r_x1_mm, r_x2_mm, r_y1_mm, r_y2_mm)]
     return 0.5 * (inv[0] + inv[1]), 0.5 * (inv[2] + inv[3])
 
 
@@ -429,12 +431,13 @@ def hertz_coefficients(theta, *, method: HertzMethod = "table") -> tuple[np.ndar
     return hertz_coefficients_exact(theta)
 
 
-def combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail) -> np.ndarray:
+@renamed(young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
+def combined_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail) -> np.ndarray:
     """Combined (contact) modulus ``E* = 1 / [(1 − ν1²)/E1 + (1 − ν2²)/E2]`` [MPa], ``docs/methods.md`` §5 step 4.
 
     Parameters
     ----------
-    young_wheel, young_rail : array_like
+    young_wheel_mpa, young_rail_mpa : array_like
         Young's moduli ``E1``, ``E2`` [MPa]; positive.
     poisson_wheel, poisson_rail : array_like
         Poisson's ratios ``ν1``, ``ν2`` [-]; in ``[0, 0.5]``.
@@ -444,7 +447,7 @@ def combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail) -> np
     HertzError
         A non-positive modulus or a Poisson ratio outside ``[0, 0.5]``.
     """
-    for name, value in (("young_wheel", young_wheel), ("young_rail", young_rail)):
+    for name, value in (("young_wheel", young_wheel_mpa), ("young_rail", young_rail_mpa)):
         v = np.asarray(value, dtype=float)
         if not np.all(np.isfinite(v) & (v > 0)):
             raise HertzError(f"{name} = {value} MPa: Young's modulus must be positive and finite (steel: 210000 MPa)")
@@ -452,7 +455,7 @@ def combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail) -> np
         v = np.asarray(value, dtype=float)
         if not np.all(np.isfinite(v) & (v >= 0) & (v <= 0.5)):
             raise HertzError(f"{name} = {value}: Poisson's ratio must lie between 0 and 0.5 (steel: about 0.3)")
-    E1, E2 = np.asarray(young_wheel, dtype=float), np.asarray(young_rail, dtype=float)
+    E1, E2 = np.asarray(young_wheel_mpa, dtype=float), np.asarray(young_rail_mpa, dtype=float)
     n1, n2 = np.asarray(poisson_wheel, dtype=float), np.asarray(poisson_rail, dtype=float)
     return 1.0 / ((1.0 - n1 * n1) / E1 + (1.0 - n2 * n2) / E2)
 
@@ -463,20 +466,21 @@ def _length_scale(normal_force, A, B, modulus) -> np.ndarray:
         return np.cbrt(3.0 * np.asarray(normal_force, dtype=float) / (4.0 * modulus * (A + B)))
 
 
-def semi_axes(normal_force, A, B, m, n, modulus) -> tuple[np.ndarray, np.ndarray]:
+@renamed(normal_force="normal_force_n [N]", modulus="modulus_mpa [MPa]")
+def semi_axes(normal_force_n, A, B, m, n, modulus_mpa) -> tuple[np.ndarray, np.ndarray]:
     """Semi-axes ``a = m c`` (rolling direction) and ``b = n c`` (lateral), ``docs/methods.md`` §5 step 5.
 
     ``c = [3 N / (4 E* (A + B))]^(1/3)``.
 
     Parameters
     ----------
-    normal_force : array_like
+    normal_force_n : array_like
         Normal force ``N`` [N].
     A, B : array_like
         Curvature sums [1/mm].
     m, n : array_like
         Hertz coefficients [-].
-    modulus : array_like
+    modulus_mpa : array_like
         Combined modulus ``E*`` [MPa].
 
     Returns
@@ -484,38 +488,42 @@ def semi_axes(normal_force, A, B, m, n, modulus) -> tuple[np.ndarray, np.ndarray
     a, b : ndarray
         [mm]
     """
-    c = _length_scale(normal_force, A, B, modulus)
+    c = _length_scale(normal_force_n, A, B, modulus_mpa)
     return np.asarray(m) * c, np.asarray(n) * c
 
 
-def contact_area(a, b) -> np.ndarray:
+@renamed(a="a_mm [mm]", b="b_mm [mm]")
+def contact_area(a_mm, b_mm) -> np.ndarray:
     """Area of the contact ellipse ``A_c = π a b`` [mm²], ``docs/methods.md`` §5 step 6."""
-    return math.pi * np.asarray(a, dtype=float) * np.asarray(b, dtype=float)
+    return math.pi * np.asarray(a_mm, dtype=float) * np.asarray(b_mm, dtype=float)
 
 
-def mean_pressure(normal_force, a, b) -> np.ndarray:
+@renamed(normal_force="normal_force_n [N]", a="a_mm [mm]", b="b_mm [mm]")
+def mean_pressure(normal_force_n, a_mm, b_mm) -> np.ndarray:
     """Mean contact pressure ``N / (π a b)`` [MPa], ``docs/methods.md`` §5 step 6."""
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.asarray(normal_force, dtype=float) / contact_area(a, b)
+        return np.asarray(normal_force_n, dtype=float) / contact_area(a_mm, b_mm)
 
 
-def max_pressure(normal_force, a, b) -> np.ndarray:
+@renamed(normal_force="normal_force_n [N]", a="a_mm [mm]", b="b_mm [mm]")
+def max_pressure(normal_force_n, a_mm, b_mm) -> np.ndarray:
     """Maximum (central) contact pressure ``p_max = 3 N / (2 π a b)`` [MPa], ``docs/methods.md`` §5 step 6."""
-    return 1.5 * mean_pressure(normal_force, a, b)
+    return 1.5 * mean_pressure(normal_force_n, a_mm, b_mm)
 
 
-def normal_force_from_wheel_load(wheel_load, contact_angle) -> np.ndarray:
+@renamed(wheel_load="wheel_load_n [N]", contact_angle="contact_angle_rad [rad]")
+def normal_force_from_wheel_load(wheel_load_n, contact_angle_rad) -> np.ndarray:
     """Normal force ``N = Q / cos γ`` of a vertical wheel load on an inclined contact [N], ``docs/methods.md`` §5.
 
     Parameters
     ----------
-    wheel_load : array_like
+    wheel_load_n : array_like
         Vertical wheel load ``Q`` [N].
-    contact_angle : array_like
+    contact_angle_rad : array_like
         Contact angle ``γ`` [rad].
     """
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.asarray(wheel_load, dtype=float) / np.cos(np.asarray(contact_angle, dtype=float))
+        return np.asarray(wheel_load_n, dtype=float) / np.cos(np.asarray(contact_angle_rad, dtype=float))
 
 
 # ----------------------------------------------------------------------------- result
@@ -689,16 +697,18 @@ def _not_hertzian(direction: str, n1: str, r1: float, n2: str, r2: float, total:
             "a conformal contact")
 
 
+@renamed(normal_force="normal_force_n [N]", r_x1="r_x1_mm [mm]", r_y1="r_y1_mm [mm]", r_x2="r_x2_mm [mm]",
+         r_y2="r_y2_mm [mm]", young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
 def hertz_contact(
-    normal_force,
-    r_x1,
-    r_y1,
-    r_x2=np.inf,
-    r_y2=np.inf,
+    normal_force_n,
+    r_x1_mm,
+    r_y1_mm,
+    r_x2_mm=np.inf,
+    r_y2_mm=np.inf,
     *,
-    young_wheel=STEEL_YOUNG_MODULUS,
+    young_wheel_mpa=STEEL_YOUNG_MODULUS,
     poisson_wheel=STEEL_POISSON_RATIO,
-    young_rail=STEEL_YOUNG_MODULUS,
+    young_rail_mpa=STEEL_YOUNG_MODULUS,
     poisson_rail=STEEL_POISSON_RATIO,
     method: HertzMethod = "table",
     friction: float | None = None,
@@ -709,13 +719,13 @@ def hertz_contact(
 
     Parameters
     ----------
-    normal_force : array_like
+    normal_force_n : array_like
         Normal force ``N`` [N]; positive.
-    r_x1, r_y1 : array_like
+    r_x1_mm, r_y1_mm : array_like
         Wheel radii in the rolling direction and laterally, convex positive [mm].
-    r_x2, r_y2 : array_like, optional
+    r_x2_mm, r_y2_mm : array_like, optional
         Rail radii in the rolling direction (``inf`` on tangent track) and laterally [mm].
-    young_wheel, young_rail : float
+    young_wheel_mpa, young_rail_mpa : float
         Young's moduli [MPa] (default 210000, steel).
     poisson_wheel, poisson_rail : float
         Poisson's ratios [-] (default 0.3, steel).
@@ -739,16 +749,16 @@ def hertz_contact(
     --------
     The check of ``docs/methods.md`` §5:
 
-    >>> r = hertz_contact(60000, 460, 300, r_y2=300, young_wheel=210000, young_rail=210000,
+    >>> r = hertz_contact(60000, 460, 300, r_y2_mm=300, young_wheel_mpa=210000, young_rail_mpa=210000,
     ...                   poisson_wheel=0.25, poisson_rail=0.25)
     >>> round(float(r.a), 3), round(float(r.b), 3), round(float(r.max_pressure), 1)
     (6.739, 3.205, 1326.5)
     """
     _check_method(method)
     mu = _check_friction(friction)
-    modulus = combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    _check_forces_and_radii(normal_force, r_x1, r_y1, r_x2, r_y2)
-    N, A, B, theta, m, n, modulus, a, b, flag = _core(normal_force, r_x1, r_y1, r_x2, r_y2, modulus, method)
+    modulus = combined_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    _check_forces_and_radii(normal_force_n, r_x1_mm, r_y1_mm, r_x2_mm, r_y2_mm)
+    N, A, B, theta, m, n, modulus, a, b, flag = _core(normal_force_n, r_x1_mm, r_y1_mm, r_x2_mm, r_y2_mm, modulus, method)
     if method != "exact" and np.any(np.isnan(m)):
         raise HertzError(
             f"Hertz angle {np.degrees(theta[np.isnan(m)].ravel()[0]):.3f}° lies outside the coefficient table "
@@ -909,18 +919,21 @@ def _gap_deviation(setup, side: str, wheel_y, rail_y, half_width, samples: int =
     return np.maximum(np.abs(plus - 1.0), np.abs(minus - 1.0))
 
 
+@renamed(wheel_load="wheel_load_n [N]", wheel_load_right="wheel_load_right_n [N]",
+         young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]",
+         flange_threshold="flange_threshold_rad [rad]")
 def hertz_along_table(
     table,
-    wheel_load,
+    wheel_load_n,
     *,
-    wheel_load_right=None,
-    young_wheel=STEEL_YOUNG_MODULUS,
+    wheel_load_right_n=None,
+    young_wheel_mpa=STEEL_YOUNG_MODULUS,
     poisson_wheel=STEEL_POISSON_RATIO,
-    young_rail=STEEL_YOUNG_MODULUS,
+    young_rail_mpa=STEEL_YOUNG_MODULUS,
     poisson_rail=STEEL_POISSON_RATIO,
     method: HertzMethod = "table",
     friction: float | None = None,
-    flange_threshold: float = DEFAULT_FLANGE_THRESHOLD,
+    flange_threshold_rad: float = DEFAULT_FLANGE_THRESHOLD,
     curvature_tolerance: float = DEFAULT_CURVATURE_TOLERANCE,
     load_sharing: LoadSharing = "full",
     invalid: InvalidPolicy = "keep",
@@ -957,18 +970,18 @@ def hertz_along_table(
     ----------
     table : wrprofile.contact.ContactTable
         Contact geometry per lateral shift.
-    wheel_load : float or array_like
+    wheel_load_n : float or array_like
         Vertical wheel load ``Q`` of the left wheel (and of the right one unless
         ``wheel_load_right`` is given), scalar or one value per shift [N]; positive.
-    wheel_load_right : float or array_like, optional
+    wheel_load_right_n : float or array_like, optional
         Vertical wheel load of the right wheel [N].
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-].
     method : {"table", "table-linear", "exact"}
         Source of the Hertz coefficients (:func:`hertz_coefficients`).
     friction : float, optional
         ``μ`` for the available tangential force ``μ N`` [-].
-    flange_threshold : float
+    flange_threshold_rad : float
         Contact angle above which a point is flange contact [rad] (default 45°).
     curvature_tolerance : float
         Admissible relative deviation of the gap at the patch edges [-] (default 0.3,
@@ -993,15 +1006,15 @@ def hertz_along_table(
         raise HertzError(f"unknown load sharing {load_sharing!r}; valid: {', '.join(LOAD_SHARING)}")
     if invalid not in INVALID_POLICIES:
         raise HertzError(f"unknown invalid-row policy {invalid!r}; valid: {', '.join(INVALID_POLICIES)}")
-    if not (math.isfinite(flange_threshold) and 0 < flange_threshold <= 0.5 * math.pi):
-        raise HertzError(f"flange threshold {flange_threshold} rad: it must lie in (0, π/2] (default 45° = 0.785 rad)")
+    if not (math.isfinite(flange_threshold_rad) and 0 < flange_threshold_rad <= 0.5 * math.pi):
+        raise HertzError(f"flange threshold {flange_threshold_rad} rad: it must lie in (0, π/2] (default 45° = 0.785 rad)")
     if not (math.isfinite(curvature_tolerance) and curvature_tolerance > 0):
         raise HertzError(f"curvature tolerance {curvature_tolerance}: it must be a positive number (default 0.3)")
     mu = _check_friction(friction)
-    modulus = float(combined_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail))
+    modulus = float(combined_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail))
     y = _table_array(table, "y")
     loads = {}
-    for side, value in (("left", wheel_load), ("right", wheel_load if wheel_load_right is None else wheel_load_right)):
+    for side, value in (("left", wheel_load_n), ("right", wheel_load_n if wheel_load_right_n is None else wheel_load_right_n)):
         try:
             q = np.broadcast_to(np.asarray(value, dtype=float), y.shape).astype(float)
         except ValueError:
@@ -1046,7 +1059,7 @@ def hertz_along_table(
         flag = flag.copy()
         flag[absent] = int(HertzFlag.NO_CONTACT)
         present = ~absent
-        flag[present & np.isfinite(gamma) & (gamma > flange_threshold)] |= int(HertzFlag.FLANGE)
+        flag[present & np.isfinite(gamma) & (gamma > flange_threshold_rad)] |= int(HertzFlag.FLANGE)
         if setup is not None:
             wy = _table_array(table, f"{pre}wheel_contact_y_{side}")
             ry = _table_array(table, f"{pre}rail_contact_y_{side}")
@@ -1088,5 +1101,5 @@ def hertz_along_table(
         secondary_contact_angle_left=angles["secondary_left"], secondary_contact_angle_right=angles["secondary_right"],
         wheel_load_left=loads["left"], wheel_load_right=loads["right"],
         method=method, load_sharing=load_sharing, invalid=invalid,
-        flange_threshold=float(flange_threshold), curvature_tolerance=float(curvature_tolerance), notes=notes,
+        flange_threshold=float(flange_threshold_rad), curvature_tolerance=float(curvature_tolerance), notes=notes,
     )

@@ -147,7 +147,7 @@ def analyse_to_folder(args, setup, y, bar, gauges=None, flange_backs=None) -> di
     table = contact_table(setup, y, roll=not args.no_roll, tolerance=args.tolerance)
     bar.update()
     bar.set_postfix_str("conicity, curving, Hertz")
-    an = analyse_pair(table, wheel_load=args.wheel_load_n, curve_radius=1000.0 * args.curve_radius_m)
+    an = analyse_pair(table, wheel_load_n=args.wheel_load_n, curve_radius_mm=1000.0 * args.curve_radius_m)
     bar.update()
     cmap = None
     if gauges is not None:

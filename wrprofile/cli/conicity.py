@@ -195,8 +195,8 @@ def run(args) -> int:
             if note:
                 notes.append(note)
         source = {"setup": setup.describe(), "roll": "solved" if table.roll_used else "none"}
-    res = conicity_function(f, amps, method=args.method, tg_minus_sr=play, regression_step=args.regression_step,
-                            reference_amplitude_mm=args.reference_amplitude, r0=r0, e0=e0)
+    res = conicity_function(f, amps, method=args.method, tg_minus_sr_mm=play, regression_step_mm=args.regression_step,
+                            reference_amplitude_mm=args.reference_amplitude, r0_mm=r0, e0_mm=e0)
     s = summary(res, source=source, notes=notes, speed_kmh=args.speed, delta_r=f, table=table)
     if args.regression_step is not None:
         s["regression_step_mm"] = float(args.regression_step)

@@ -93,7 +93,7 @@ def _materials(args) -> dict:
     from wrprofile.hertz import STEEL_POISSON_RATIO
 
     nu = args.poisson if args.poisson is not None else STEEL_POISSON_RATIO
-    return dict(young_wheel=args.young_wheel_mpa, poisson_wheel=nu, young_rail=args.young_rail_mpa, poisson_rail=nu)
+    return dict(young_wheel_mpa=args.young_wheel_mpa, poisson_wheel=nu, young_rail_mpa=args.young_rail_mpa, poisson_rail=nu)
 
 
 def run(args) -> int:
@@ -173,8 +173,8 @@ def _run_pair(args) -> int:
             loads[side] = np.where(np.isfinite(q) & (q > 0), q, n)
         q_left, q_right = loads["left"], loads["right"]
     res = creep_along_table(
-        table, q_left, state, wheel_load_right=q_right, friction=args.friction, hertz_method=args.hertz_method,
-        flange_threshold=math.radians(args.flange_threshold_deg), curvature_tolerance=args.curvature_tolerance,
+        table, q_left, state, wheel_load_right_n=q_right, friction=args.friction, hertz_method=args.hertz_method,
+        flange_threshold_rad=math.radians(args.flange_threshold_deg), curvature_tolerance=args.curvature_tolerance,
         load_sharing=args.load_sharing, **_materials(args),
     )
     columns = res.columns()

@@ -115,7 +115,7 @@ def run(args) -> int:
             raise SetupError("the axle check needs both --y-flanging-n and --q-flanging-n [N]")
         if (args.y_other is None) != (args.q_other is None):
             raise SetupError("give both --y-other-n and --q-other-n [N] (the non-flanging wheel) or neither")
-        c = check_axle(args.y_flanging, args.q_flanging, args.y_other, args.q_other, flange_angle=beta, friction=mu)
+        c = check_axle(args.y_flanging, args.q_flanging, args.y_other, args.q_other, flange_angle_rad=beta, friction=mu)
         data["yq_flanging"] = float(c.yq_flanging)
         data["nadal_exceeded"] = bool(c.nadal_exceeded)
         if args.y_other is not None:

@@ -156,7 +156,7 @@ def _run_hand(args) -> int:
     pw, pr = _poisson(args)
     r = hertz_contact(
         args.normal_force, args.rx1, args.ry1, args.rx2, args.ry2,
-        young_wheel=args.young_wheel, poisson_wheel=pw, young_rail=args.young_rail, poisson_rail=pr,
+        young_wheel_mpa=args.young_wheel, poisson_wheel=pw, young_rail_mpa=args.young_rail, poisson_rail=pr,
         method=args.method, friction=args.friction,
     )
     data = {
@@ -183,9 +183,9 @@ def _run_pair(args) -> int:
     table = table_from_args(args)
     # flagged rows give one OutsideValidityWarning, printed by the CLI as one line
     res = hertz_along_table(
-        table, args.wheel_load, wheel_load_right=args.wheel_load_right,
-        young_wheel=args.young_wheel, poisson_wheel=pw, young_rail=args.young_rail, poisson_rail=pr,
-        method=args.method, friction=args.friction, flange_threshold=math.radians(args.flange_threshold_deg),
+        table, args.wheel_load, wheel_load_right_n=args.wheel_load_right,
+        young_wheel_mpa=args.young_wheel, poisson_wheel=pw, young_rail_mpa=args.young_rail, poisson_rail=pr,
+        method=args.method, friction=args.friction, flange_threshold_rad=math.radians(args.flange_threshold_deg),
         curvature_tolerance=args.curvature_tolerance, load_sharing=args.load_sharing,
         invalid="nan" if args.nan_invalid else "keep",
     )

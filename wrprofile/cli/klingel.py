@@ -105,7 +105,7 @@ def run(args) -> int:
         r0 = 0.5 * (setup.r0_left + setup.r0_right)
         e0 = float(setup.e0)
         amp = np.asarray(args.amplitude if args.amplitude is not None else [3.0], dtype=float)
-        cf = conicity_function(table.delta_r_function(), amp, r0=r0, e0=e0)
+        cf = conicity_function(table.delta_r_function(), amp, r0_mm=r0, e0_mm=e0)
         res = klingel(cf.tan_gamma_e, r0, e0, speed_mm_s=speed, amplitude_mm=amp)
         source = f"equivalent conicity of the pair ({cf.method} method, EN 15302)"
     n = res.wavelength.size
