@@ -673,7 +673,7 @@ def test_selftest_profiles_route_counts_unsupported_amplitudes(tmp_path):
     assert any("5 reference amplitude(s) from 5.6 to 6 mm" in n and "not checked" in n for n in e2e.notes)
     # the ±6 mm table itself supports 4 mm: 4.1 ... 6 mm are counted as unsupported there too
     assert tab.points_checked == 31 and tab.points_unsupported == 20 and tab.passed
-    s = e2e.summary()
+    s = e2e.as_dict()
     assert s["points_unsupported"] == 5 and s["max_abs_error"] < 1e-6
 
 

@@ -1,7 +1,10 @@
 """Notebook-friendly results: a short ``repr``, ``summary()``, ``_repr_html_`` and ``to_dataframe()``.
 
 :class:`Display` is a mixin for the result and value objects (``Profile``, ``Setup``,
-``ContactTable``, ``ConicityResult``, the Hertz and curving results).  A class gets
+``ContactTable``, ``DeltaRFunction``, ``ConicityResult``, the Hertz, creep, curving and
+Klingel results, ``AxleCheck``, ``LimitTable``, ``YQScreening``, ``PairAnalysis``,
+``ConicityMap``, the wheel and rail measures, ``ProfileComparison``, ``CantEstimate`` and
+the self-test results).  A class gets
 
 * ``summary()`` — a few lines of what matters, as a :class:`Summary` (a ``str`` that
   prints and displays as its lines);
@@ -9,7 +12,11 @@
   :data:`MAX_REPR` characters however large the arrays are (a dataclass generates its
   own ``repr``, so the class says ``__repr__ = Display.__repr__``);
 * ``_repr_html_`` — the summary and, for tables, the first rows, for Jupyter;
-* ``to_dataframe()`` — only where the class has none of its own (unit-suffixed columns).
+* ``to_dataframe()`` — only where the class has none of its own (unit-suffixed columns;
+  one row for a set of scalars such as the wheel measures).
+
+Where a class also had a ``summary()`` of plain values (``YQScreening``, ``PairAnalysis``,
+the self-test results), that is now ``as_dict()`` (what ``--json`` prints).
 
 The lines of each class are written here (one function per class name) so that the
 numeric modules need only the mixin; pandas is imported only inside ``to_dataframe`` and
@@ -169,7 +176,157 @@ def _klingel_lines(k) -> list[str]:
     return ["Klingel kinematic oscillation: " + ", ".join(parts)]
 
 
+def _axle_lines(c) -> list[str]:
+    yq, nadal = np.atleast_1d(c.yq_flanging), np.atleast_1d(c.nadal_limit)
+    n = max(yq.size, nadal.size)
+    lines = [f"axle check against Nadal and Weinstock, {n} case(s): Y/Q flanging {_span(yq)}, Nadal limit "
+             f"{_span(nadal)} (β {_span(np.degrees(c.flange_angle), '°', '.3g')}, μ {_span(c.friction)})"]
+    lines.append(f"Nadal exceeded in {int(np.count_nonzero(c.nadal_exceeded))} of {n}")
+    if np.isfinite(np.asarray(c.axle_sum, dtype=float)).any():
+        lines.append(f"axle sum {_span(c.axle_sum)} against Weinstock {_span(c.weinstock_limit)}: exceeded in "
+                     f"{int(np.count_nonzero(c.weinstock_exceeded))} of {n}")
+    else:
+        lines.append("no other wheel given: no Weinstock axle sum")
+    return lines
+
+
+def _limit_table_lines(t) -> list[str]:
+    return [f"Nadal and Weinstock limits for {t.flange_angle.size} flange angle(s) "
+            f"{_span(np.degrees(t.flange_angle), '°', '.3g')} × {t.friction.size} friction coefficient(s) "
+            f"{_span(t.friction)}",
+            f"Nadal {_span(t.nadal)}, Weinstock {_span(t.weinstock)}; "
+            f"{int(np.count_nonzero(t.holds_no_lateral_force))} entry(ies) with β ≤ atan μ (no lateral hold)"]
+
+
+def _yq_lines(r) -> list[str]:
+    verdict = "passed" if r.passed else "FAILED"
+    lines = [f"Y/Q screening over {_g(r.length_m, '.1f')} m ({r.distance_m.size} samples): D = {_g(r.mean_max, '.3f')} "
+             f"at {_g(r.mean_max_distance_m, '.1f')} m, limit {_g(r.limit, 'g')}: {verdict}",
+             f"raw peak {_g(r.raw_peak, '.3f')} at {_g(r.raw_peak_distance_m, '.1f')} m; moving mean over "
+             f"{_g(r.window_m, 'g')} m",
+             f"above {_g(r.threshold, 'g')}: raw {_g(r.raw_distance_above_m, '.2f')} m, mean "
+             f"{_g(r.mean_distance_above_m, '.2f')} m"]
+    if r.time_s is not None:
+        lines.append(f"durations above: raw {_g(r.raw_duration_above_s, '.3f')} s, mean "
+                     f"{_g(r.mean_duration_above_s, '.3f')} s")
+    return lines
+
+
+def _creep_lines(c) -> list[str]:
+    n = np.size(c.force_x)
+    bad = int(np.count_nonzero(np.asarray(c.flag) != 0))
+    states = np.atleast_1d(c.state)
+    counts = ", ".join(f"{k} {int(np.count_nonzero(states == k))}" for k in ("rolling", "partial_slip", "full_slip")
+                       if np.any(states == k))
+    return [f"creep forces ({c.method}), {n} point(s), μ = {_g(c.friction, 'g')}: F_x {_span(c.force_x, 'N')}, "
+            f"F_y {_span(c.force_y, 'N')}",
+            f"utilisation |F|/(μN) {_span(c.utilisation)}; {counts or 'no state'}",
+            f"{bad} point(s) flagged" if bad else "no point flagged"]
+
+
+def _creep_table_lines(c) -> list[str]:
+    lines = [f"creep along a contact table: {c.y.size} shifts, y {_span(c.y, 'mm')}"]
+    for side in ("left", "right"):
+        r = getattr(c, side)
+        ok = np.asarray(r.flag) == 0
+        lines.append(f"{side}: F_y {_span(np.asarray(r.force_y)[ok], 'N')} where valid, utilisation "
+                     f"{_span(np.asarray(r.utilisation)[ok])}, {int(np.count_nonzero(~ok))} shift(s) flagged")
+    return lines
+
+
+def _pair_lines(a) -> list[str]:
+    lines = _contact_lines(a.table)[:1]
+    lines += _conicity_lines(a.conicity)[1:2]
+    c = a.curving.get("right")
+    if c is not None:
+        lines.append(f"curve R {a.curve_radius / 1000:g} m (right rail outside): y_R {_g(np.atleast_1d(c.lateral_shift)[0], '.3f')}"
+                     f" mm ({np.atleast_1d(c.status)[0]}); smallest radius in pure rolling "
+                     f"{_g(c.min_radius_pure_rolling / 1000.0, '.1f')} m")
+    i0 = a.centre_index()
+    p = [float(np.asarray(a.hertz.point(s).max_pressure)[i0]) for s in ("left", "right")]
+    lines.append(f"Hertz at y = 0 for Q = {a.wheel_load:g} N: p_max {_g(p[0], '.0f')} / {_g(p[1], '.0f')} MPa "
+                 "(left / right)")
+    if a.notes:
+        lines.append(f"{len(a.notes)} note(s): {_short('; '.join(a.notes), 80)}")
+    return lines
+
+
+def _conicity_map_lines(m) -> list[str]:
+    return [f"conicity map: {m.gauge.size} gauge(s) {_span(m.gauge, 'mm', '.5g')} × {m.flange_back.size} "
+            f"flange-back spacing(s) {_span(m.flange_back, 'mm', '.5g')}",
+            f"tan γe at the reference amplitude {_span(m.tan_gamma_e, '', '.4f')}; lateral play "
+            f"{_span(m.lateral_play, 'mm')}",
+            f"{len(m.errors)} cell(s) failed" if m.errors else "every cell computed"]
+
+
+def _route_lines(r) -> list[str]:
+    verdict = "passed" if r.passed else "FAILED"
+    lines = [f"EN 15302 case {r.case}, route {r.route}: {verdict}, {r.points_checked} amplitude(s) checked, "
+             f"max |error| {_g(r.max_abs_error, '.2e')}",
+             f"{r.points_outside_band} outside the band, {r.points_in_supplementary_band} in the supplementary band, "
+             f"{r.points_unsupported} unsupported"]
+    if r.error:
+        lines.append(f"error: {_short(r.error, 80)}")
+    return lines
+
+
+def _selftest_lines(t) -> list[str]:
+    failed = [f"{r.case}/{r.route}" for r in t.results if not r.passed]
+    return [f"EN 15302 self-test of {t.folder}: {'passed' if t.passed else 'FAILED'}, {len(t.results)} case route(s)",
+            f"failed: {', '.join(failed[:8])}" + (" ..." if len(failed) > 8 else "") if failed else "every route passed"]
+
+
+def _wheel_measures_lines(m) -> list[str]:
+    return [f"wheel measures: Sh {m.flange_height:.3f} mm, Sd {m.flange_thickness:.3f} mm, qR {m.qr:.3f} mm, "
+            f"flank angle {math.degrees(m.max_flange_angle):.2f}°",
+            f"flange back at y = {m.flange_back_y:.3f} mm ({m.flange_back_reference}); taping line y = "
+            f"{m.taping_line_y:.3f} mm"]
+
+
+def _rail_measures_lines(m) -> list[str]:
+    return [f"rail measures: head width {m.head_width:.3f} mm, {m.head_width_14mm:.3f} mm at 14 mm below the top",
+            f"gauge point ({m.gauge_point_y:.3f}, {m.gauge_point_z:.3f}) mm at {m.depth:g} mm depth; top "
+            f"({m.top_y:.3f}, {m.top_z:.3f}) mm"]
+
+
+def _comparison_lines(c) -> list[str]:
+    lines = [f"profile comparison over y {_span(c.overlap, 'mm', '.4g')}: max |distance| {c.max_distance:.4f} mm, rms "
+             f"{c.rms_distance:.4f} mm",
+             f"area between {c.area:.3f} mm² (only the first {c.area_a_only:.3f}, only the second {c.area_b_only:.3f})"]
+    if c.fit != "none":
+        lines.append(f"best {c.fit} fit: dy, dz {_g(c.fitted_translation[0], '+.4f')}, "
+                     f"{_g(c.fitted_translation[1], '+.4f')} mm, rms after it {_g(c.fitted_rms_distance, '.4f')} mm")
+    return lines
+
+
+def _cant_lines(c) -> list[str]:
+    return [c.describe()]
+
+
+def _delta_r_lines(f) -> list[str]:
+    lines = [f"Δr function{' of ' + _short(f.source, 60) if f.source else ''}: {f.y.size} points, y {_span(f.y, 'mm')}, "
+             f"Δr {_span(f.delta_r, 'mm')}"]
+    jy = np.atleast_1d(f.jump_y)
+    lines.append(f"{jy.size} jump(s) at y [mm]: " + ", ".join(f"{v:+.4f}" for v in jy[:6]) + (" ..." if jy.size > 6 else "")
+                 if jy.size else "no jumps")
+    return lines
+
+
 _LINES = {
+    "AxleCheck": _axle_lines,
+    "LimitTable": _limit_table_lines,
+    "YQScreening": _yq_lines,
+    "CreepResult": _creep_lines,
+    "CreepTableResult": _creep_table_lines,
+    "PairAnalysis": _pair_lines,
+    "ConicityMap": _conicity_map_lines,
+    "RouteResult": _route_lines,
+    "SelftestResult": _selftest_lines,
+    "WheelMeasures": _wheel_measures_lines,
+    "RailMeasures": _rail_measures_lines,
+    "ProfileComparison": _comparison_lines,
+    "CantEstimate": _cant_lines,
+    "DeltaRFunction": _delta_r_lines,
     "Profile": _profile_lines,
     "Setup": _setup_lines,
     "ContactTable": _contact_lines,
@@ -220,7 +377,64 @@ def _profile_frame(p):
     return df
 
 
-_FRAMES = {"Setup": _setup_frame, "Profile": _profile_frame}
+def _one_row(values: dict, attrs: dict | None = None):
+    import pandas as pd
+
+    df = pd.DataFrame([values])
+    df.attrs = dict(attrs or {})
+    return df
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    """Nested plain values as one level (``conicity_at_mm.3``); lists are left out."""
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flat(v, key + "."))
+        elif v is None or isinstance(v, (bool, int, float, str)):
+            out[key] = v
+    return out
+
+
+def _pair_frame(a):
+    d = a.as_dict()
+    return _one_row(_flat(d), {"setup": d.get("setup"), "notes": list(a.notes), "unconfirmed": list(a.unconfirmed)})
+
+
+def _selftest_frame(t):
+    import pandas as pd
+
+    df = pd.DataFrame([r.as_dict() for r in t.results])
+    df.attrs = {"folder": str(t.folder), "passed": t.passed, "settings": list(t.settings)}
+    return df
+
+
+def _delta_r_frame(f):
+    import pandas as pd
+
+    df = pd.DataFrame({"y_mm": np.asarray(f.y), "delta_r_mm": np.asarray(f.delta_r)})
+    df.attrs = {"source": f.source, "jumps": [{"y_mm": float(y), "delta_r_before_mm": float(b), "delta_r_after_mm": float(c)}
+                                               for y, b, c in zip(np.atleast_1d(f.jump_y), np.atleast_1d(f.jump_before),
+                                                                  np.atleast_1d(f.jump_after))]}
+    return df
+
+
+def _cant_frame(c):
+    return _one_row({"angle_rad": c.angle, "angle_deg": c.degrees, "reference": c.reference, "rms_mm": c.rms,
+                     "max_mm": c.max, "n_points": c.n_points, "n_used": c.n_used})
+
+
+_FRAMES = {
+    "Setup": _setup_frame,
+    "Profile": _profile_frame,
+    "WheelMeasures": lambda m: _one_row(m.as_dict()),
+    "RailMeasures": lambda m: _one_row(m.as_dict()),
+    "CantEstimate": _cant_frame,
+    "PairAnalysis": _pair_frame,
+    "SelftestResult": _selftest_frame,
+    "DeltaRFunction": _delta_r_frame,
+}
 
 
 class Display:

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wrprofile.assembly import Setup, lateral_play
+from wrprofile._display import Display
 from wrprofile.conicity import METHODS, ConicityResult
 from wrprofile.contact import DEFAULT_TOLERANCE, ContactTable, contact_table
 from wrprofile.errors import WrProfileError
@@ -111,7 +112,7 @@ def _value_at(res: ConicityResult, amplitude: float) -> float:
 
 
 @dataclass(frozen=True, eq=False)
-class PairAnalysis:
+class PairAnalysis(Display):
     """Everything ``wrprofile analyse`` reports for one wheel/rail pair.
 
     Attributes
@@ -137,6 +138,8 @@ class PairAnalysis:
         Notes and the unconfirmed choices the numbers depend on.
     """
 
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
+
     table: ContactTable
     conicity: ConicityResult
     methods: dict
@@ -157,8 +160,9 @@ class PairAnalysis:
         """Index of the shift closest to the centred wheelset (y = 0)."""
         return int(np.argmin(np.abs(self.table.y)))
 
-    def summary(self) -> dict:
-        """Plain values (JSON-safe: None for NaN) of the printed summary."""
+    def as_dict(self) -> dict:
+        """Plain values (JSON-safe: None for NaN) of the printed summary (``summary()`` gives
+        the lines, ``to_dataframe()`` the scalars as one row)."""
         res = self.conicity
         t = self.table
         i0 = self.centre_index()
@@ -265,7 +269,7 @@ def analyse_pair(table: ContactTable, *, wheel_load_n: float = DEFAULT_WHEEL_LOA
 
 
 @dataclass(frozen=True, eq=False)
-class ConicityMap:
+class ConicityMap(Display):
     """tan γe at the reference amplitude over track gauge × flange-back spacing.
 
     Attributes
@@ -286,6 +290,8 @@ class ConicityMap:
     base : dict
         The setup the cells vary (``Setup.describe()``).
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     gauge: np.ndarray
     flange_back: np.ndarray

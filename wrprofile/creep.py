@@ -60,6 +60,7 @@ from typing import Literal
 import numpy as np
 
 from wrprofile._arrays import readonly
+from wrprofile._display import Display
 from wrprofile._units import renamed
 from wrprofile.errors import CreepError
 from wrprofile.hertz import (
@@ -405,7 +406,7 @@ def _check_friction(friction) -> float:
 
 # ----------------------------------------------------------------------------- one contact
 @dataclass(frozen=True, eq=False)
-class CreepResult:
+class CreepResult(Display):
     """Tangential contact of one contact point or an array of them (arrays broadcast together).
 
     Attributes
@@ -439,6 +440,8 @@ class CreepResult:
     method : str
         The saturation rule.
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     normal_force: np.ndarray
     a: np.ndarray
@@ -713,7 +716,7 @@ def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarra
 
 # ----------------------------------------------------------------------------- along a table
 @dataclass(frozen=True, eq=False)
-class CreepTableResult:
+class CreepTableResult(Display):
     """Creep coefficients and forces for every lateral shift of a contact table.
 
     Attributes
@@ -728,6 +731,8 @@ class CreepTableResult:
         The kinematic state.
     notes : tuple of str
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     y: np.ndarray
     left: CreepResult

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wrprofile.errors import ConicityError
+from wrprofile._display import Display
 
 __all__ = ["DeltaRFunction"]
 
@@ -33,7 +34,7 @@ def _frozen(a) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class DeltaRFunction:
+class DeltaRFunction(Display):
     """Piecewise-linear Δr(y) with explicit jumps.
 
     Parameters
@@ -59,6 +60,8 @@ class DeltaRFunction:
         Non-finite values, fewer than 3 points, ``y`` not strictly increasing, or
         jumps on grid points, outside the table or repeated.
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     y: np.ndarray
     delta_r: np.ndarray

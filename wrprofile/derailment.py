@@ -46,6 +46,7 @@ import numpy as np
 from wrprofile._units import renamed
 from wrprofile.errors import SetupError, SignalError
 from wrprofile._arrays import readonly as _ro
+from wrprofile._display import Display
 
 __all__ = [
     "DEFAULT_WINDOW_M",
@@ -215,7 +216,7 @@ def flange_angle_from_table(table, side: str = "both") -> float:
 
 # ----------------------------------------------------------------------------- axle check
 @dataclass(frozen=True, eq=False)
-class AxleCheck:
+class AxleCheck(Display):
     """Measured (or simulated) wheel forces of one axle against the Nadal and Weinstock limits.
 
     Attributes
@@ -235,6 +236,8 @@ class AxleCheck:
     friction : ndarray
         ``μ`` [-].
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     yq_flanging: np.ndarray
     yq_other: np.ndarray
@@ -342,7 +345,7 @@ def check_axle(y_flanging_n=None, q_flanging_n=None, y_other_n=None, q_other_n=N
 
 # ----------------------------------------------------------------------------- β × μ table
 @dataclass(frozen=True, eq=False)
-class LimitTable:
+class LimitTable(Display):
     """Nadal and Weinstock limits on a grid of flange angles and friction coefficients.
 
     Attributes
@@ -354,6 +357,8 @@ class LimitTable:
     nadal, weinstock : ndarray, shape (n, k)
         Limits [-], rows by flange angle, columns by friction.
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     flange_angle: np.ndarray
     friction: np.ndarray
@@ -464,7 +469,7 @@ def length_above(x, f, threshold: float) -> float:
 
 
 @dataclass(frozen=True, eq=False)
-class YQScreening:
+class YQScreening(Display):
     """EN 14363 / UIC 518 screening of a Y/Q signal (``docs/methods.md`` §6).
 
     Distances are in metres, times in seconds; every attribute with a unit carries it in
@@ -499,6 +504,8 @@ class YQScreening:
         ``D ≤ limit``.
     """
 
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
+
     distance_m: np.ndarray
     time_s: np.ndarray | None
     yq: np.ndarray
@@ -527,8 +534,8 @@ class YQScreening:
         """Length of the signal [m]."""
         return float(self.distance_m[-1] - self.distance_m[0])
 
-    def summary(self) -> dict[str, float | bool]:
-        """The scalar results with unit-suffixed keys."""
+    def as_dict(self) -> dict[str, float | bool]:
+        """The scalar results with unit-suffixed keys (``summary()`` gives them as lines)."""
         return {
             "raw_peak": self.raw_peak, "raw_peak_distance_m": self.raw_peak_distance_m,
             "mean_max": self.mean_max, "mean_max_distance_m": self.mean_max_distance_m,
@@ -550,7 +557,7 @@ class YQScreening:
         data["yq_mean"] = self.yq_mean
         df = pd.DataFrame(data)
         df.attrs = {"table": "wrprofile Y/Q screening", **{k: (None if isinstance(v, float) and not math.isfinite(v)
-                                                              else v) for k, v in self.summary().items()}}
+                                                              else v) for k, v in self.as_dict().items()}}
         return df
 
 

@@ -52,6 +52,7 @@ from scipy.spatial import cKDTree
 
 from wrprofile.errors import ConventionError, ProfileError, ProfileKindError
 from wrprofile.profile import Profile
+from wrprofile._display import Display
 
 __all__ = [
     "FlangeShape",
@@ -330,7 +331,7 @@ def _need_kind(profile: Profile, kind: str, what: str) -> None:
 
 # ============================================================================ wheels
 @dataclass(frozen=True)
-class WheelMeasures:
+class WheelMeasures(Display):
     """EN 15313 flange measures of a wheel profile (``docs/methods.md`` §1.4).
 
     Attributes
@@ -356,6 +357,8 @@ class WheelMeasures:
     max_flange_angle_y : float
         Where the flank angle is largest [mm].
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     flange_height: float
     flange_thickness: float
@@ -846,7 +849,7 @@ def head_width(
 
 
 @dataclass(frozen=True)
-class RailMeasures:
+class RailMeasures(Display):
     """Head measures of a rail profile.
 
     Attributes
@@ -865,6 +868,8 @@ class RailMeasures:
     flank_inclination : float
         ``n`` of 1:n used for ``head_width`` [-].
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     head_width: float
     head_width_14mm: float
@@ -923,7 +928,7 @@ _FIT_MAXITER = 60
 
 
 @dataclass(frozen=True, eq=False)
-class ProfileComparison:
+class ProfileComparison(Display):
     """Differences between a profile ``a`` and a profile ``b`` (:func:`compare_profiles`).
 
     Attributes
@@ -956,6 +961,8 @@ class ProfileComparison:
     fitted_max_distance, fitted_rms_distance : float
         ``max`` and rms of ``|distance|`` after the fit [mm] (NaN with ``"none"``).
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     overlap: tuple[float, float]
     y: np.ndarray
@@ -1167,7 +1174,7 @@ CANT_REFERENCES: tuple[str, ...] = ("60E1", "UIC60-21/52", "54E1", "60E2", "49E1
 
 
 @dataclass(frozen=True)
-class CantEstimate:
+class CantEstimate(Display):
     """The cant of a measured rail read from a fit of a nominal head (:func:`estimate_rail_cant`).
 
     Attributes
@@ -1184,6 +1191,8 @@ class CantEstimate:
         Points of the head sampled and points kept by the trimmed fit (worn parts, which no
         nominal head matches, are left out).
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     angle: float
     reference: str

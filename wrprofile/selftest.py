@@ -74,6 +74,7 @@ from pathlib import Path
 import numpy as np
 
 from wrprofile.conicity import equivalent_conicity, max_supported_amplitude, turning_points
+from wrprofile._display import Display
 from wrprofile.deltar import DeltaRFunction
 from wrprofile.errors import ConicityError, ShiftRangeError, WrProfileError
 
@@ -451,7 +452,7 @@ def profile_path(folder, name: str, kind: str) -> Path:
 
 # --------------------------------------------------------------------------- results
 @dataclass(frozen=True, eq=False)
-class RouteResult:
+class RouteResult(Display):
     """The comparison of one case by one route.
 
     Attributes
@@ -488,6 +489,8 @@ class RouteResult:
         Why the route could not be computed.
     """
 
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
+
     case: str
     route: str
     points_checked: int
@@ -508,7 +511,7 @@ class RouteResult:
     points_unsupported: int = 0
     jump_step: np.ndarray = field(default_factory=lambda: np.empty(0))
 
-    def summary(self) -> dict:
+    def as_dict(self) -> dict:
         """The JSON entry of this route."""
         out = {
             "case": self.case,
@@ -542,8 +545,10 @@ class RouteResult:
 
 
 @dataclass(frozen=True, eq=False)
-class SelftestResult:
+class SelftestResult(Display):
     """All routes of all cases of a benchmark folder."""
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     folder: Path
     results: tuple[RouteResult, ...]
@@ -553,9 +558,9 @@ class SelftestResult:
     def passed(self) -> bool:
         return bool(self.results) and all(r.passed for r in self.results)
 
-    def summary(self) -> dict:
+    def as_dict(self) -> dict:
         """``{"passed": bool, "cases": [...]}`` (the ``--json`` output)."""
-        return {"passed": self.passed, "cases": [r.summary() for r in self.results]}
+        return {"passed": self.passed, "cases": [r.as_dict() for r in self.results]}
 
     def format_table(self) -> str:
         """The per-case table printed by ``wrprofile selftest en15302``."""

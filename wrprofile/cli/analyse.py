@@ -154,7 +154,7 @@ def analyse_to_folder(args, setup, y, bar, gauges=None, flange_backs=None) -> di
         bar.set_postfix_str("conicity map")
         cmap = conicity_map(setup, gauges, flange_backs, roll=not args.no_roll, tolerance=args.tolerance,
                             progress=bar.update)
-    s = an.summary()
+    s = an.as_dict()
     title = plotting.setup_title(table)
     makers = {
         "migration_right": lambda: plotting.migration_figure(table, side="right"),

@@ -160,7 +160,7 @@ def _compare(args, wheels, rails, pairs, y, bar) -> dict:
             bar.update()
             continue
         analyses[(w, r)] = (label, an)
-        sm = an.summary()
+        sm = an.as_dict()
         for a in SUMMARY_AMPLITUDES:
             row[f"tan_gamma_e_{a:g}mm"] = sm["conicity_at_mm"][f"{a:g}"]
         row["reference_amplitude_mm"] = sm["reference_amplitude_mm"]

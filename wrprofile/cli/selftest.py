@@ -42,7 +42,7 @@ def run(args) -> int:
 
     result = run_en15302(args.folder)
     if args.json:
-        print(json.dumps(result.summary()))
+        print(json.dumps(result.as_dict()))
     else:
         print(result.format_table())
     return EXIT_OK if result.passed else EXIT_FAIL

@@ -206,7 +206,7 @@ def run(args) -> int:
         "signal": str(args.signal), "columns": used, "n_samples": int(res.yq.size),
         "length_m": res.length_m,
         "ratio": "|Y|/Q" if args.absolute else "Y/Q",
-        **res.summary(),
+        **res.as_dict(),
     }
     data["raw_duration_above_s"] = _none(res.raw_duration_above_s)
     data["mean_duration_above_s"] = _none(res.mean_duration_above_s)
