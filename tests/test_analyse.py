@@ -175,13 +175,13 @@ def test_analyse_subprocess_in_an_empty_folder_under_30_s(tmp_path):
 
 def test_quiet_replace_and_refuse(tmp_path, capsys, monkeypatch):
     """--quiet prints nothing; without pyarrow no Parquet; a report is replaced, another folder refused."""
-    import wrprofile.report as report
+    import wrprofile.tables as tables
 
     target = tmp_path / "r"
     target.mkdir()
     (target / "report.html").write_text("<!DOCTYPE html><html></html>")  # an earlier report
     (target / "stale.txt").write_text("old")
-    monkeypatch.setattr(report, "parquet_available", lambda: False)
+    monkeypatch.setattr(tables, "parquet_available", lambda: False)
     assert main(["analyse", "--quiet", "--y=-5:5:0.5", "-o", str(target)]) == 0
     out = capsys.readouterr()
     assert out.out == "" and out.err == ""

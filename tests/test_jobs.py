@@ -67,3 +67,11 @@ def test_job_runs(job, in_checkout_copy, capsys, recwarn):
         pd.read_csv(csv)
         if csv.name != "fleet.csv":  # the fleet table is written by wrprofile.batch (no sidecar yet)
             assert csv.with_name(csv.name + ".json").is_file(), csv
+
+
+def test_every_image_in_docs_img_is_referenced():
+    """No orphan figures: each file of docs/img is shown by a page of docs/ or by the README."""
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    text = "\n".join(p.read_text(encoding="utf-8") for p in pages)
+    orphans = [f.name for f in sorted((ROOT / "docs" / "img").iterdir()) if f"img/{f.name}" not in text]
+    assert orphans == []

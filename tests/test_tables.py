@@ -134,3 +134,21 @@ def test_stdout_table_is_plain_csv(capsys):
     assert main(["contact", "--y=-1:1:0.5", "-o", "-"]) == 0
     df = pd.read_csv(io.StringIO(capsys.readouterr().out))
     assert list(df["y_mm"]) == [-1.0, -0.5, 0.0, 0.5, 1.0]
+
+
+def test_one_table_writer_for_the_report_folders(tmp_path, monkeypatch):
+    """Issue 11: wrprofile.tables writes every table; wrprofile.report stages folders and writes none itself."""
+    import wrprofile.report as report
+    import wrprofile.tables as tables
+
+    assert not hasattr(report, "write_table") and not hasattr(report, "parquet_available")
+    df = pd.DataFrame({"y_mm": [0.0, 1.0], "reason": [None, "flange"]})  # an object column (flag reasons)
+    monkeypatch.setattr(tables, "parquet_available", lambda: False)
+    assert tables.write_table_pair(df, tmp_path, "t", metadata={"k": 1}) == ["t.csv", "t.csv.json"]
+    assert pd.read_csv(tmp_path / "t.csv")["y_mm"].tolist() == [0.0, 1.0]
+    monkeypatch.undo()
+    if tables.parquet_available():
+        names = tables.write_table_pair(df, tmp_path, "u", metadata={"k": 1})
+        assert names == ["u.csv", "u.csv.json", "u.parquet"]
+        back = read_table(tmp_path / "u.parquet")
+        assert back.attrs["k"] == 1 and back["reason"].iloc[1] == "flange"  # object columns as strings

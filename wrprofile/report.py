@@ -1,9 +1,11 @@
 """The report folder of ``wrprofile analyse`` and ``wrprofile compare`` (the edge: files, HTML).
 
-A report folder holds the tables (CSV with a ``#`` header; Parquet as well when
-``pyarrow`` is installed, the ``parquet`` extra), every figure as PNG and SVG, a
-``summary.json`` and a self-contained ``report.html`` (CSS inline, the PNGs embedded as
-``data:`` URIs, links to the tables and SVGs beside it).
+A report folder holds the tables (plain CSV with a ``PATH.json`` sidecar; Parquet as well
+when ``pyarrow`` is installed, the ``parquet`` extra — written by
+:func:`wrprofile.tables.write_table_pair`, the one table writer), every figure as PNG and
+SVG, a ``summary.json`` and a self-contained ``report.html`` (CSS inline, the PNGs embedded
+as ``data:`` URIs, links to the tables and SVGs beside it).  This module stages the folder
+and writes the figures and the HTML; it writes no table itself.
 
 Nothing is half-written: :func:`staged_folder` builds the whole folder under a temporary
 name beside the target and renames it into place at the end; a previous report under the
@@ -32,8 +34,6 @@ __all__ = [
     "ReportError",
     "check_output_folder",
     "staged_folder",
-    "parquet_available",
-    "write_table",
     "save_figure_pair",
     "render_html",
     "profile_inputs",
@@ -130,33 +130,6 @@ def staged_folder(path):
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-
-
-def parquet_available() -> bool:
-    """Whether ``pyarrow`` (the ``parquet`` extra) is installed."""
-    try:
-        import pyarrow  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def write_table(df, folder: Path, stem: str, *, header: dict | None = None) -> list[str]:
-    """Write a table as ``stem.csv`` (plain CSV, metadata in ``stem.csv.json``) and, when
-    pyarrow is installed, ``stem.parquet`` (metadata inside) — :func:`wrprofile.tables.write_table`.
-
-    ``header`` is merged over the frame's ``attrs``.  Returns the file names written.
-    """
-    from wrprofile.tables import write_table as write
-
-    names = [p.name for p in write(df, folder / f"{stem}.csv", metadata=header, float_format="%.9g")]
-    if parquet_available():
-        df = df.copy()
-        for c in df.columns:  # object columns (flag reasons) as strings
-            if df[c].dtype == object:
-                df[c] = df[c].astype(str)
-        names += [p.name for p in write(df, folder / f"{stem}.parquet", metadata=header)]
-    return names
 
 
 def save_figure_pair(fig, folder: Path, stem: str, *, dpi: int = 110) -> dict:

@@ -9,6 +9,11 @@ the version that wrote it — goes into a sidecar ``PATH.json`` beside it (``con
 ``wrprofile``).  From Python the metadata is in ``DataFrame.attrs``; :func:`read_table`
 gives it back from either form.  Both files are written atomically.
 
+This module is the one writer of tables: the commands' ``-o`` (``wrprofile.cli._output``),
+``ContactTable.to_csv``, the report folders of ``analyse``/``compare``
+(:func:`write_table_pair`: CSV + sidecar and, with pyarrow, the Parquet twin) and the
+sidecars of the profile CSVs (:func:`write_sidecar`, ``wrprofile.io.write_profile``).
+
 >>> from wrprofile.tables import write_table, read_table      # doctest: +SKIP
 >>> write_table(df, "contact.csv", metadata={"table": "contact table"})
 >>> pd.read_csv("contact.csv")              # plain
@@ -28,6 +33,8 @@ __all__ = [
     "TABLE_FORMATS",
     "sidecar_path",
     "write_sidecar",
+    "parquet_available",
+    "write_table_pair",
     "table_format",
     "frame",
     "csv_text",
@@ -203,6 +210,29 @@ def write_table(data, path, *, metadata: dict | None = None, float_format: str =
     return [path, *filter(None, [write_sidecar(path, df.attrs)])]
 
 
+def parquet_available() -> bool:
+    """Whether ``pyarrow`` (the ``parquet`` extra) is installed."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def write_table_pair(data, folder, stem: str, *, metadata: dict | None = None,
+                     float_format: str = "%.9g") -> list[str]:
+    """Write ``folder/stem.csv`` (plain CSV + ``stem.csv.json``) and, when pyarrow is installed,
+    ``folder/stem.parquet`` (the same metadata inside): the tables of a report folder.
+
+    Returns the file names written (relative to ``folder``).
+    """
+    folder = Path(folder)
+    names = [p.name for p in write_table(data, folder / f"{stem}.csv", metadata=metadata, float_format=float_format)]
+    if parquet_available():
+        names += [p.name for p in write_table(data, folder / f"{stem}.parquet", metadata=metadata)]
+    return names
+
+
 def _pyarrow(path):
     try:
         import pyarrow as pa
@@ -219,6 +249,11 @@ def _pyarrow(path):
 
 def _parquet_bytes(df, path) -> bytes:
     pa, pq = _pyarrow(path)
+    objects = [c for c in df.columns if df[c].dtype == object]
+    if objects:  # mixed Python objects (flag reasons, None) as strings: Arrow needs one type per column
+        df = df.copy()
+        for c in objects:
+            df[c] = df[c].astype(str)
     table = pa.Table.from_pandas(df, preserve_index=False)
     meta = dict(table.schema.metadata or {})
     meta[PARQUET_METADATA_KEY] = json.dumps(df.attrs, allow_nan=False).encode("utf-8")

@@ -140,7 +140,8 @@ def analyse_to_folder(args, setup, y, bar, gauges=None, flange_backs=None) -> di
     from wrprofile.cli._plot import use_agg
     from wrprofile.contact import contact_table
     from wrprofile.report import (figures_html, inputs_html, profile_inputs, render_html, save_figure_pair,
-                                  staged_folder, write_json, write_table)
+                                  staged_folder, write_json)
+    from wrprofile.tables import write_table_pair
 
     use_agg()
     bar.set_postfix_str("contact table")
@@ -174,18 +175,18 @@ def analyse_to_folder(args, setup, y, bar, gauges=None, flange_backs=None) -> di
                                     "spacing, each cell with its own TG − SR and reference amplitude")
     with staged_folder(args.output) as folder:
         tables = []
-        tables += write_table(table.to_dataframe(), folder, "contact_table")
+        tables += write_table_pair(table.to_dataframe(), folder, "contact_table")
         cdf = an.conicity.to_dataframe()
         for m, r in an.methods.items():
             cdf[f"tan_gamma_e_{m}"] = r.tan_gamma_e
-        tables += write_table(cdf, folder, "conicity", header={
+        tables += write_table_pair(cdf, folder, "conicity", metadata={
             "wrprofile conicity function": title, "method": "reference (EN 15302); other methods in the "
             "tan_gamma_e_<method> columns", "reference_amplitude_mm": an.conicity.reference_amplitude,
             "reference_amplitude_basis": an.conicity.reference_amplitude_basis})
-        tables += write_table(an.hertz.to_dataframe(), folder, "hertz", header={
+        tables += write_table_pair(an.hertz.to_dataframe(), folder, "hertz", metadata={
             "wrprofile Hertz contact along the table": title, "wheel_load_n": an.wheel_load})
         if cmap is not None:
-            tables += write_table(cmap.to_dataframe(), folder, "conicity_map", header={
+            tables += write_table_pair(cmap.to_dataframe(), folder, "conicity_map", metadata={
                 "wrprofile conicity map": title, "errors": "; ".join(cmap.errors) or "none"})
         bar.update()
         figs = []

@@ -135,8 +135,8 @@ def _compare(args, wheels, rails, pairs, y, bar) -> dict:
     from wrprofile.cli._plot import use_agg
     from wrprofile.contact import contact_table
     from wrprofile.measures import compare_profiles
-    from wrprofile.report import (_table, figures_html, inputs_html, render_html, save_figure_pair, staged_folder, write_json,
-                                  write_table)
+    from wrprofile.report import _table, figures_html, inputs_html, render_html, save_figure_pair, staged_folder, write_json
+    from wrprofile.tables import write_table_pair
 
     use_agg()
     setups = _setups(args, pairs, bar)
@@ -195,7 +195,7 @@ def _compare(args, wheels, rails, pairs, y, bar) -> dict:
     title = f"{len(wheels)} wheel(s) x {len(rails)} rail(s), {title}"
     figs = []
     with staged_folder(args.output) as folder:
-        tables = write_table(df, folder, "summary", header={"wrprofile compare": title})
+        tables = write_table_pair(df, folder, "summary", metadata={"wrprofile compare": title})
         done = list(analyses.values())
         makers = []
         if done:
