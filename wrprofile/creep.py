@@ -292,7 +292,8 @@ def kalker_coefficients(a_over_b, poisson=STEEL_POISSON_RATIO) -> tuple[np.ndarr
 
 
 # ----------------------------------------------------------------------------- forces
-def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepage, lateral_creepage,
+@renamed(shear_modulus="shear_modulus_mpa [MPa]", a="a_mm [mm]", b="b_mm [mm]")
+def linear_creep_forces(shear_modulus_mpa, a_mm, b_mm, c11, c22, c23, longitudinal_creepage, lateral_creepage,
                         spin_creepage=0.0) -> tuple[np.ndarray, np.ndarray]:
     """Kalker's linear creep forces on the wheel [N].
 
@@ -301,9 +302,9 @@ def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepag
 
     Parameters
     ----------
-    shear_modulus : float or array_like
+    shear_modulus_mpa : float or array_like
         Combined shear modulus ``G`` [MPa].
-    a, b : array_like
+    a_mm, b_mm : array_like
         Hertz semi-axes, rolling direction and lateral [mm].
     c11, c22, c23 : array_like
         Kalker's coefficients [-].
@@ -317,8 +318,8 @@ def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepag
     fx, fy : ndarray
         Longitudinal and lateral force on the wheel [N].
     """
-    ab = np.asarray(a, dtype=float) * np.asarray(b, dtype=float)
-    gab = np.asarray(shear_modulus, dtype=float) * ab
+    ab = np.asarray(a_mm, dtype=float) * np.asarray(b_mm, dtype=float)
+    gab = np.asarray(shear_modulus_mpa, dtype=float) * ab
     fx = -gab * np.asarray(c11, dtype=float) * np.asarray(longitudinal_creepage, dtype=float)
     fy = -gab * (np.asarray(c22, dtype=float) * np.asarray(lateral_creepage, dtype=float)
                  + np.sqrt(ab) * np.asarray(c23, dtype=float) * np.asarray(spin_creepage, dtype=float))
@@ -347,7 +348,8 @@ def shen_hedrick_elkins(linear_force, bound) -> np.ndarray:
     return np.where(u < _SHE_FULL_SLIP, sat, mn)
 
 
-def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationMethod = "shen-hedrick-elkins"):
+@renamed(fx="fx_n [N]", fy="fy_n [N]", normal_force="normal_force_n [N]")
+def saturate_creep_forces(fx_n, fy_n, normal_force_n, friction, *, method: SaturationMethod = "shen-hedrick-elkins"):
     """The linear creep forces bounded by friction, ``√(F_x² + F_y²) ≤ μ N``.
 
     The resultant is saturated by :func:`shen_hedrick_elkins` and both components are scaled in
@@ -355,9 +357,9 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
 
     Parameters
     ----------
-    fx, fy : array_like
+    fx_n, fy_n : array_like
         Linear creep forces [N].
-    normal_force : array_like
+    normal_force_n : array_like
         ``N`` [N].
     friction : float
         ``μ`` [-], positive.
@@ -379,10 +381,10 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
     if method not in SATURATION_METHODS:
         raise CreepError(f"unknown saturation method {method!r}; valid: {', '.join(SATURATION_METHODS)}")
     mu = _check_friction(friction)
-    fx = np.asarray(fx, dtype=float)
-    fy = np.asarray(fy, dtype=float)
-    mn = mu * np.asarray(normal_force, dtype=float)
-    flin = np.hypot(fx, fy)
+    fx_n = np.asarray(fx_n, dtype=float)
+    fy_n = np.asarray(fy_n, dtype=float)
+    mn = mu * np.asarray(normal_force_n, dtype=float)
+    flin = np.hypot(fx_n, fy_n)
     fsat = shen_hedrick_elkins(flin, mn)
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.where(flin > 0, fsat / flin, 1.0)
@@ -391,7 +393,7 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
         utilisation = np.where(np.isfinite(demand), fsat / mn, np.nan)
     state = np.where(~np.isfinite(demand), "",
                      np.where(demand == 0, "rolling", np.where(demand < _SHE_FULL_SLIP, "partial_slip", "full_slip")))
-    return fx * scale, fy * scale, utilisation, demand, state.astype(object)
+    return fx_n * scale, fy_n * scale, utilisation, demand, state.astype(object)
 
 
 def _check_friction(friction) -> float:
