@@ -278,12 +278,12 @@ def sweep_table():
 
 def test_wheelset_state_validation():
     with pytest.raises(CreepError, match="speed"):
-        WheelsetState(speed=0.0)
+        WheelsetState(speed_mm_s=0.0)
     with pytest.raises(CreepError, match="curve radius"):
-        WheelsetState(speed=1.0, curve_radius=-5.0)
+        WheelsetState(speed_mm_s=1.0, curve_radius_mm=-5.0)
     with pytest.raises(CreepError, match="outer rail"):
-        WheelsetState(speed=1.0, outer_rail="inner")
-    assert WheelsetState(speed=1.0, curve_radius=500e3, outer_rail="left").curvature == pytest.approx(-1 / 500e3)
+        WheelsetState(speed_mm_s=1.0, outer_rail="inner")
+    assert WheelsetState(speed_mm_s=1.0, curve_radius_mm=500e3, outer_rail="left").curvature == pytest.approx(-1 / 500e3)
 
 
 def test_creepages_pure_rolling_on_a_curve(sweep_table):
@@ -292,7 +292,7 @@ def test_creepages_pure_rolling_on_a_curve(sweep_table):
 
     t = sweep_table
     R = 500e3
-    c = wheelset_creepages(t, WheelsetState(speed=100 / 3.6e-3, curve_radius=R))
+    c = wheelset_creepages(t, WheelsetState(speed_mm_s=100 / 3.6e-3, curve_radius_mm=R))
     setup = t.setup
     diff = c["right"][0] - c["left"][0]
     r_mean = 0.5 * (t.r_left + t.r_right)
@@ -311,7 +311,7 @@ def test_creepages_pure_rolling_on_a_curve(sweep_table):
 def test_creepages_straight_track_symmetry_and_yaw(sweep_table):
     t = sweep_table
     psi = 2e-3
-    c = wheelset_creepages(t, WheelsetState(speed=30e3, yaw_angle=psi))
+    c = wheelset_creepages(t, WheelsetState(speed_mm_s=30e3, yaw_angle_rad=psi))
     i0 = int(np.argmin(np.abs(t.y)))
     # mirror symmetry of the symmetric pair; centred, no longitudinal creepage on straight track
     assert np.allclose(c["left"][0], c["right"][0][::-1], atol=1e-12)
@@ -322,14 +322,14 @@ def test_creepages_straight_track_symmetry_and_yaw(sweep_table):
     assert c["right"][2][i0] == pytest.approx(-math.sin(t.contact_angle_right[i0]) / t.setup.r0)
     assert c["left"][2][i0] == pytest.approx(math.sin(t.contact_angle_left[i0]) / t.setup.r0)
     # a lateral velocity of ψ V cancels the yaw
-    c2 = wheelset_creepages(t, WheelsetState(speed=30e3, yaw_angle=psi, lateral_velocity=psi * 30e3))
+    c2 = wheelset_creepages(t, WheelsetState(speed_mm_s=30e3, yaw_angle_rad=psi, lateral_velocity_mm_s=psi * 30e3))
     assert np.allclose(c2["right"][1], 0.0, atol=1e-15)
 
 
 def test_along_sweep_s1002_60e1_1_40_at_110_4_kn(sweep_table):
     """Issue 13 acceptance: coefficients per shift, finite on the tread, flagged where Hertz is flagged."""
     t = sweep_table
-    state = WheelsetState(speed=100 / 3.6e-3, curve_radius=1000e3)
+    state = WheelsetState(speed_mm_s=100 / 3.6e-3, curve_radius_mm=1000e3)
     with pytest.warns(OutsideValidityWarning):
         res = creep_along_table(t, 110400.0, state, friction=0.3)
     for side in ("left", "right"):
@@ -369,7 +369,7 @@ def test_along_sweep_s1002_60e1_1_40_at_110_4_kn(sweep_table):
 @pytest.mark.filterwarnings("ignore::wrprofile.errors.OutsideValidityWarning")
 def test_mechanics_md_worked_example_2_curve_500_m(sweep_table):
     """docs/mechanics.md §5, worked example 2: 110.4 kN, μ = 0.3, R = 500 m, right rail outer."""
-    res = creep_along_table(sweep_table, 110400.0, WheelsetState(speed=100 / 3.6e-3, curve_radius=500e3),
+    res = creep_along_table(sweep_table, 110400.0, WheelsetState(speed_mm_s=100 / 3.6e-3, curve_radius_mm=500e3),
                             friction=0.3)
     i0 = int(np.argmin(np.abs(sweep_table.y)))
     assert res.right.longitudinal_creepage[i0] == pytest.approx(1.5e-3, rel=1e-9)
@@ -396,7 +396,7 @@ def test_along_a_measured_pair(shared_data):
                   rail_left=rail.with_side("left"), rail_right=rail.with_side("right"))
     t = contact_table(setup, np.arange(-6.0, 6.001, 0.5))
     with pytest.warns(OutsideValidityWarning):
-        res = creep_along_table(t, 100e3, WheelsetState(speed=20e3, yaw_angle=1e-3), friction=0.3)
+        res = creep_along_table(t, 100e3, WheelsetState(speed_mm_s=20e3, yaw_angle_rad=1e-3), friction=0.3)
     tread = t.contact_angle_right < math.radians(10)
     assert tread.sum() > 10
     assert np.all(np.isfinite(res.right.c22[tread]))

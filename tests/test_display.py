@@ -109,7 +109,7 @@ def more_objects(objects):
         "CreepResult": creep_contact(60000.0, hertz.a, hertz.b, 1e-3, friction=0.3),
         "CreepTableResult": _quietly(lambda: creep_along_table(
             wrprofile.contact_table(objects["Setup"], np.linspace(-3, 3, 7)), 100e3,
-            WheelsetState(speed=20e3, yaw_angle=1e-3), friction=0.3)),
+            WheelsetState(speed_mm_s=20e3, yaw_angle_rad=1e-3), friction=0.3)),
         "PairAnalysis": _quietly(lambda: analyse_pair(table)),
         "ConicityMap": conicity_map(objects["Setup"], [1435.0, 1437.0], [1360.0], y=np.linspace(-8, 8, 81)),
         "WheelMeasures": wheel_measures(objects["Profile"]),

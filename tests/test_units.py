@@ -84,3 +84,16 @@ def test_the_decorator_keeps_the_signature_and_passes_the_new_names():
     with pytest.raises(TypeError, match=r"f\(\): the argument 'length' was renamed; use length_mm \[mm\] "
                                         r"\(the unit is in the name\)"):
         f(length=2.0)
+
+
+def test_value_objects_name_their_units_too():
+    """``WheelsetState`` (the creep kinematics) takes ``speed_mm_s``, ``yaw_angle_rad``... and refuses ``speed=``."""
+    import dataclasses
+
+    from wrprofile.creep import WheelsetState
+
+    assert not {f.name for f in dataclasses.fields(WheelsetState)} & UNITLESS
+    assert WheelsetState(speed_mm_s=1e4, curve_radius_mm=5e5).curvature == pytest.approx(2e-6)
+    with pytest.raises(RenamedArgumentError, match=r"WheelsetState\(\): the argument 'speed' was renamed; "
+                                                   r"use speed_mm_s \[mm/s\]"):
+        WheelsetState(speed=1e4)

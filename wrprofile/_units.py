@@ -67,6 +67,8 @@ def renamed(**renames: str):
 
     def wrap(func):
         name = func.__qualname__.replace(".<locals>", "")
+        if name.endswith(".__init__"):  # a value object: WheelsetState(...)
+            name = name[: -len(".__init__")]
 
         @functools.wraps(func)
         def inner(*args, **kwargs):

@@ -617,42 +617,47 @@ class WheelsetState:
 
     Attributes
     ----------
-    speed : float
+    speed_mm_s : float
         Forward speed ``V`` [mm/s], positive.
-    yaw_angle : float
+    yaw_angle_rad : float
         Yaw angle ``ψ`` of the wheelset against the track, positive when its front points towards
         the right rail [rad].
-    lateral_velocity : float
+    lateral_velocity_mm_s : float
         ``ẏ`` towards the right rail [mm/s].
-    curve_radius : float
+    curve_radius_mm : float
         Radius ``R`` of the track centre line [mm]; ``inf`` for tangent track.  In a curve the
         wheelset follows the track with the yaw rate ``V/R`` (steady curving).
     outer_rail : {"right", "left"}
         The outer rail of the curve.
     """
 
-    speed: float
-    yaw_angle: float = 0.0
-    lateral_velocity: float = 0.0
-    curve_radius: float = math.inf
+    speed_mm_s: float
+    yaw_angle_rad: float = 0.0
+    lateral_velocity_mm_s: float = 0.0
+    curve_radius_mm: float = math.inf
     outer_rail: Literal["right", "left"] = "right"
 
     def __post_init__(self):
-        if not (math.isfinite(self.speed) and self.speed > 0):
-            raise CreepError(f"speed {self.speed} mm/s: it must be positive (100 km/h = {100 / 3.6e-3:g} mm/s)")
-        for name in ("yaw_angle", "lateral_velocity"):
+        if not (math.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
+            raise CreepError(f"speed {self.speed_mm_s} mm/s: it must be positive (100 km/h = {100 / 3.6e-3:g} mm/s)")
+        for name in ("yaw_angle_rad", "lateral_velocity_mm_s"):
             if not math.isfinite(getattr(self, name)):
                 raise CreepError(f"{name} {getattr(self, name)}: it must be finite")
-        if not (self.curve_radius > 0) or math.isnan(self.curve_radius):
-            raise CreepError(f"curve radius {self.curve_radius} mm: it must be positive (inf for tangent track)")
+        if not (self.curve_radius_mm > 0) or math.isnan(self.curve_radius_mm):
+            raise CreepError(f"curve radius {self.curve_radius_mm} mm: it must be positive (inf for tangent track)")
         if self.outer_rail not in ("right", "left"):
             raise CreepError(f"outer rail {self.outer_rail!r}: use 'right' or 'left'")
 
     @property
     def curvature(self) -> float:
         """Signed track curvature ``κ = ±1/R`` [1/mm], positive when the right rail is the outer one."""
-        k = 0.0 if math.isinf(self.curve_radius) else 1.0 / self.curve_radius
+        k = 0.0 if math.isinf(self.curve_radius_mm) else 1.0 / self.curve_radius_mm
         return k if self.outer_rail == "right" else -k
+
+
+WheelsetState.__init__ = renamed(speed="speed_mm_s [mm/s] (100 km/h = 27777.8 mm/s)", yaw_angle="yaw_angle_rad [rad]",
+                                 lateral_velocity="lateral_velocity_mm_s [mm/s]",
+                                 curve_radius="curve_radius_mm [mm] (500 m = 500000)")(WheelsetState.__init__)
 
 
 def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -710,7 +715,7 @@ def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarra
         g_track = np.asarray(getattr(table, f"contact_angle_track_{side}"), dtype=float)
         gamma_t = gamma + (g_track - g_axle)  # same roll correction for both points of a wheel
         xi_x = 1.0 + s * e0 * k - r / r_mean
-        xi_y = (state.lateral_velocity / state.speed - state.yaw_angle) * np.cos(gamma_t)
+        xi_y = (state.lateral_velocity_mm_s / state.speed_mm_s - state.yaw_angle_rad) * np.cos(gamma_t)
         phi = -s * np.sin(gamma) / r0 - k * np.cos(gamma_t)
         out[name] = (xi_x, xi_y, phi)
     return out

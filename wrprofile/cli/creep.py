@@ -148,8 +148,8 @@ def _state(args):
     if not args.curve_radius_m > 0:
         raise CreepError(f"--curve-radius-m {args.curve_radius_m}: the radius must be positive (omit it for tangent "
                          "track)")
-    return WheelsetState(speed=args.speed_kmh / 3.6e-3, yaw_angle=args.yaw_angle_mrad * 1e-3,
-                         lateral_velocity=args.lateral_velocity_ms * 1e3, curve_radius=args.curve_radius_m * 1e3,
+    return WheelsetState(speed_mm_s=args.speed_kmh / 3.6e-3, yaw_angle_rad=args.yaw_angle_mrad * 1e-3,
+                         lateral_velocity_mm_s=args.lateral_velocity_ms * 1e3, curve_radius_mm=args.curve_radius_m * 1e3,
                          outer_rail=args.outer_rail)
 
 
