@@ -298,8 +298,8 @@ def read_sidecar(path) -> dict:
             return {}
         data = json.loads(side.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
-        raise ProfileFormatError(f"{side}: the sidecar of {Path(path).name} cannot be read ({exc}); fix or delete "
-                                 "it (the points are read without it)") from None
+        raise ProfileFormatError(f"{side}: the sidecar of {Path(path).name} cannot be read ({exc}); fix it, or delete "
+                                 "it to read the points as plain columns") from None
     return data if isinstance(data, dict) and data.get("table") == PROFILE_TABLE else {}
 
 
