@@ -60,6 +60,8 @@ from typing import Literal
 import numpy as np
 
 from wrprofile._arrays import readonly
+from wrprofile._display import Display
+from wrprofile._units import renamed
 from wrprofile.errors import CreepError
 from wrprofile.hertz import (
     HertzFlag,
@@ -185,8 +187,9 @@ def kalker_table() -> dict[str, np.ndarray]:
     return out
 
 
-def combined_shear_modulus(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                           young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
+@renamed(young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
+def combined_shear_modulus(young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                           young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
     """Combined shear modulus ``2/G = 1/G1 + 1/G2`` with ``Gi = Ei / (2 (1 + νi))`` [MPa].
 
     Kalker's linear theory is exact for quasi-identical materials; for dissimilar ones the combined
@@ -194,21 +197,22 @@ def combined_shear_modulus(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_
 
     Parameters
     ----------
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-].
     """
-    _check_material(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    g1 = young_wheel / (2.0 * (1.0 + poisson_wheel))
-    g2 = young_rail / (2.0 * (1.0 + poisson_rail))
+    _check_material(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    g1 = young_wheel_mpa / (2.0 * (1.0 + poisson_wheel))
+    g2 = young_rail_mpa / (2.0 * (1.0 + poisson_rail))
     return 2.0 / (1.0 / g1 + 1.0 / g2)
 
 
-def combined_poisson_ratio(young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                           young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
+@renamed(young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]")
+def combined_poisson_ratio(young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                           young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO) -> float:
     """Combined Poisson ratio ``ν = (G/2) (ν1/G1 + ν2/G2)`` [-] (Kalker 1990; Johnson 1985, ch. 8)."""
-    _check_material(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    g1 = young_wheel / (2.0 * (1.0 + poisson_wheel))
-    g2 = young_rail / (2.0 * (1.0 + poisson_rail))
+    _check_material(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    g1 = young_wheel_mpa / (2.0 * (1.0 + poisson_wheel))
+    g2 = young_rail_mpa / (2.0 * (1.0 + poisson_rail))
     g = 2.0 / (1.0 / g1 + 1.0 / g2)
     return 0.5 * g * (poisson_wheel / g1 + poisson_rail / g2)
 
@@ -288,7 +292,8 @@ def kalker_coefficients(a_over_b, poisson=STEEL_POISSON_RATIO) -> tuple[np.ndarr
 
 
 # ----------------------------------------------------------------------------- forces
-def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepage, lateral_creepage,
+@renamed(shear_modulus="shear_modulus_mpa [MPa]", a="a_mm [mm]", b="b_mm [mm]")
+def linear_creep_forces(shear_modulus_mpa, a_mm, b_mm, c11, c22, c23, longitudinal_creepage, lateral_creepage,
                         spin_creepage=0.0) -> tuple[np.ndarray, np.ndarray]:
     """Kalker's linear creep forces on the wheel [N].
 
@@ -297,9 +302,9 @@ def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepag
 
     Parameters
     ----------
-    shear_modulus : float or array_like
+    shear_modulus_mpa : float or array_like
         Combined shear modulus ``G`` [MPa].
-    a, b : array_like
+    a_mm, b_mm : array_like
         Hertz semi-axes, rolling direction and lateral [mm].
     c11, c22, c23 : array_like
         Kalker's coefficients [-].
@@ -313,8 +318,8 @@ def linear_creep_forces(shear_modulus, a, b, c11, c22, c23, longitudinal_creepag
     fx, fy : ndarray
         Longitudinal and lateral force on the wheel [N].
     """
-    ab = np.asarray(a, dtype=float) * np.asarray(b, dtype=float)
-    gab = np.asarray(shear_modulus, dtype=float) * ab
+    ab = np.asarray(a_mm, dtype=float) * np.asarray(b_mm, dtype=float)
+    gab = np.asarray(shear_modulus_mpa, dtype=float) * ab
     fx = -gab * np.asarray(c11, dtype=float) * np.asarray(longitudinal_creepage, dtype=float)
     fy = -gab * (np.asarray(c22, dtype=float) * np.asarray(lateral_creepage, dtype=float)
                  + np.sqrt(ab) * np.asarray(c23, dtype=float) * np.asarray(spin_creepage, dtype=float))
@@ -343,7 +348,8 @@ def shen_hedrick_elkins(linear_force, bound) -> np.ndarray:
     return np.where(u < _SHE_FULL_SLIP, sat, mn)
 
 
-def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationMethod = "shen-hedrick-elkins"):
+@renamed(fx="fx_n [N]", fy="fy_n [N]", normal_force="normal_force_n [N]")
+def saturate_creep_forces(fx_n, fy_n, normal_force_n, friction, *, method: SaturationMethod = "shen-hedrick-elkins"):
     """The linear creep forces bounded by friction, ``√(F_x² + F_y²) ≤ μ N``.
 
     The resultant is saturated by :func:`shen_hedrick_elkins` and both components are scaled in
@@ -351,9 +357,9 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
 
     Parameters
     ----------
-    fx, fy : array_like
+    fx_n, fy_n : array_like
         Linear creep forces [N].
-    normal_force : array_like
+    normal_force_n : array_like
         ``N`` [N].
     friction : float
         ``μ`` [-], positive.
@@ -375,10 +381,10 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
     if method not in SATURATION_METHODS:
         raise CreepError(f"unknown saturation method {method!r}; valid: {', '.join(SATURATION_METHODS)}")
     mu = _check_friction(friction)
-    fx = np.asarray(fx, dtype=float)
-    fy = np.asarray(fy, dtype=float)
-    mn = mu * np.asarray(normal_force, dtype=float)
-    flin = np.hypot(fx, fy)
+    fx_n = np.asarray(fx_n, dtype=float)
+    fy_n = np.asarray(fy_n, dtype=float)
+    mn = mu * np.asarray(normal_force_n, dtype=float)
+    flin = np.hypot(fx_n, fy_n)
     fsat = shen_hedrick_elkins(flin, mn)
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.where(flin > 0, fsat / flin, 1.0)
@@ -387,7 +393,7 @@ def saturate_creep_forces(fx, fy, normal_force, friction, *, method: SaturationM
         utilisation = np.where(np.isfinite(demand), fsat / mn, np.nan)
     state = np.where(~np.isfinite(demand), "",
                      np.where(demand == 0, "rolling", np.where(demand < _SHE_FULL_SLIP, "partial_slip", "full_slip")))
-    return fx * scale, fy * scale, utilisation, demand, state.astype(object)
+    return fx_n * scale, fy_n * scale, utilisation, demand, state.astype(object)
 
 
 def _check_friction(friction) -> float:
@@ -402,7 +408,7 @@ def _check_friction(friction) -> float:
 
 # ----------------------------------------------------------------------------- one contact
 @dataclass(frozen=True, eq=False)
-class CreepResult:
+class CreepResult(Display):
     """Tangential contact of one contact point or an array of them (arrays broadcast together).
 
     Attributes
@@ -436,6 +442,8 @@ class CreepResult:
     method : str
         The saturation rule.
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     normal_force: np.ndarray
     a: np.ndarray
@@ -524,17 +532,19 @@ class CreepResult:
         return pd.DataFrame({k: np.broadcast_to(v, (size,)) if v.size == 1 else v for k, v in cols.items()})
 
 
-def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepage=0.0, spin_creepage=0.0, *,
-                  friction, young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                  young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
+@renamed(normal_force="normal_force_n [N]", a="a_mm [mm]", b="b_mm [mm]", young_wheel="young_wheel_mpa [MPa]",
+         young_rail="young_rail_mpa [MPa]")
+def creep_contact(normal_force_n, a_mm, b_mm, longitudinal_creepage=0.0, lateral_creepage=0.0, spin_creepage=0.0, *,
+                  friction, young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                  young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
                   method: SaturationMethod = "shen-hedrick-elkins", flag=0) -> CreepResult:
     """Steps 1–4 for given Hertz semi-axes and creepages (vectorised).
 
     Parameters
     ----------
-    normal_force : array_like
+    normal_force_n : array_like
         ``N`` [N], positive.
-    a, b : array_like
+    a_mm, b_mm : array_like
         Hertz semi-axes in the rolling direction and laterally [mm], positive
         (e.g. from :func:`wrprofile.hertz.hertz_contact`).
     longitudinal_creepage, lateral_creepage : array_like
@@ -543,7 +553,7 @@ def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepag
         ``φ`` [1/mm].
     friction : float
         ``μ`` [-].
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-] (default steel, 210000 MPa and 0.3).
     method : {"shen-hedrick-elkins"}
         Friction-bound rule.
@@ -555,12 +565,12 @@ def creep_contact(normal_force, a, b, longitudinal_creepage=0.0, lateral_creepag
     CreepResult
     """
     mu = _check_friction(friction)
-    G = combined_shear_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    nu = combined_poisson_ratio(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    N = np.asarray(normal_force, dtype=float)
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    return _creep(N, a, b, np.asarray(longitudinal_creepage, dtype=float), np.asarray(lateral_creepage, dtype=float),
+    G = combined_shear_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    nu = combined_poisson_ratio(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    N = np.asarray(normal_force_n, dtype=float)
+    a_mm = np.asarray(a_mm, dtype=float)
+    b_mm = np.asarray(b_mm, dtype=float)
+    return _creep(N, a_mm, b_mm, np.asarray(longitudinal_creepage, dtype=float), np.asarray(lateral_creepage, dtype=float),
                   np.asarray(spin_creepage, dtype=float), G, nu, mu, method, np.asarray(flag, dtype=np.int64),
                   strict=True)
 
@@ -607,42 +617,47 @@ class WheelsetState:
 
     Attributes
     ----------
-    speed : float
+    speed_mm_s : float
         Forward speed ``V`` [mm/s], positive.
-    yaw_angle : float
+    yaw_angle_rad : float
         Yaw angle ``ψ`` of the wheelset against the track, positive when its front points towards
         the right rail [rad].
-    lateral_velocity : float
+    lateral_velocity_mm_s : float
         ``ẏ`` towards the right rail [mm/s].
-    curve_radius : float
+    curve_radius_mm : float
         Radius ``R`` of the track centre line [mm]; ``inf`` for tangent track.  In a curve the
         wheelset follows the track with the yaw rate ``V/R`` (steady curving).
     outer_rail : {"right", "left"}
         The outer rail of the curve.
     """
 
-    speed: float
-    yaw_angle: float = 0.0
-    lateral_velocity: float = 0.0
-    curve_radius: float = math.inf
+    speed_mm_s: float
+    yaw_angle_rad: float = 0.0
+    lateral_velocity_mm_s: float = 0.0
+    curve_radius_mm: float = math.inf
     outer_rail: Literal["right", "left"] = "right"
 
     def __post_init__(self):
-        if not (math.isfinite(self.speed) and self.speed > 0):
-            raise CreepError(f"speed {self.speed} mm/s: it must be positive (100 km/h = {100 / 3.6e-3:g} mm/s)")
-        for name in ("yaw_angle", "lateral_velocity"):
+        if not (math.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
+            raise CreepError(f"speed {self.speed_mm_s} mm/s: it must be positive (100 km/h = {100 / 3.6e-3:g} mm/s)")
+        for name in ("yaw_angle_rad", "lateral_velocity_mm_s"):
             if not math.isfinite(getattr(self, name)):
                 raise CreepError(f"{name} {getattr(self, name)}: it must be finite")
-        if not (self.curve_radius > 0) or math.isnan(self.curve_radius):
-            raise CreepError(f"curve radius {self.curve_radius} mm: it must be positive (inf for tangent track)")
+        if not (self.curve_radius_mm > 0) or math.isnan(self.curve_radius_mm):
+            raise CreepError(f"curve radius {self.curve_radius_mm} mm: it must be positive (inf for tangent track)")
         if self.outer_rail not in ("right", "left"):
             raise CreepError(f"outer rail {self.outer_rail!r}: use 'right' or 'left'")
 
     @property
     def curvature(self) -> float:
         """Signed track curvature ``κ = ±1/R`` [1/mm], positive when the right rail is the outer one."""
-        k = 0.0 if math.isinf(self.curve_radius) else 1.0 / self.curve_radius
+        k = 0.0 if math.isinf(self.curve_radius_mm) else 1.0 / self.curve_radius_mm
         return k if self.outer_rail == "right" else -k
+
+
+WheelsetState.__init__ = renamed(speed="speed_mm_s [mm/s] (100 km/h = 27777.8 mm/s)", yaw_angle="yaw_angle_rad [rad]",
+                                 lateral_velocity="lateral_velocity_mm_s [mm/s]",
+                                 curve_radius="curve_radius_mm [mm] (500 m = 500000)")(WheelsetState.__init__)
 
 
 def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -700,7 +715,7 @@ def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarra
         g_track = np.asarray(getattr(table, f"contact_angle_track_{side}"), dtype=float)
         gamma_t = gamma + (g_track - g_axle)  # same roll correction for both points of a wheel
         xi_x = 1.0 + s * e0 * k - r / r_mean
-        xi_y = (state.lateral_velocity / state.speed - state.yaw_angle) * np.cos(gamma_t)
+        xi_y = (state.lateral_velocity_mm_s / state.speed_mm_s - state.yaw_angle_rad) * np.cos(gamma_t)
         phi = -s * np.sin(gamma) / r0 - k * np.cos(gamma_t)
         out[name] = (xi_x, xi_y, phi)
     return out
@@ -708,7 +723,7 @@ def wheelset_creepages(table, state: WheelsetState) -> dict[str, tuple[np.ndarra
 
 # ----------------------------------------------------------------------------- along a table
 @dataclass(frozen=True, eq=False)
-class CreepTableResult:
+class CreepTableResult(Display):
     """Creep coefficients and forces for every lateral shift of a contact table.
 
     Attributes
@@ -723,6 +738,8 @@ class CreepTableResult:
         The kinematic state.
     notes : tuple of str
     """
+
+    __repr__ = Display.__repr__  # short, whatever the array sizes (wrprofile._display)
 
     y: np.ndarray
     left: CreepResult
@@ -756,15 +773,18 @@ class CreepTableResult:
         return pd.DataFrame(self.columns())
 
 
-def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, wheel_load_right=None,
-                      young_wheel=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
-                      young_rail=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
+@renamed(wheel_load="wheel_load_n [N]", wheel_load_right="wheel_load_right_n [N]",
+         young_wheel="young_wheel_mpa [MPa]", young_rail="young_rail_mpa [MPa]",
+         flange_threshold="flange_threshold_rad [rad]")
+def creep_along_table(table, wheel_load_n, state: WheelsetState, *, friction, wheel_load_right_n=None,
+                      young_wheel_mpa=STEEL_YOUNG_MODULUS, poisson_wheel=STEEL_POISSON_RATIO,
+                      young_rail_mpa=STEEL_YOUNG_MODULUS, poisson_rail=STEEL_POISSON_RATIO,
                       hertz_method="table", method: SaturationMethod = "shen-hedrick-elkins",
                       **hertz_options) -> CreepTableResult:
     """Kalker's coefficients, creepages, linear and saturated forces for every shift and contact point.
 
     The Hertz patches come from :func:`wrprofile.hertz.hertz_along_table` (same wheel loads,
-    materials and options, e.g. ``flange_threshold``, ``curvature_tolerance``, ``load_sharing``),
+    materials and options, e.g. ``flange_threshold_rad``, ``curvature_tolerance``, ``load_sharing``),
     and every result inherits its validity flags (:class:`CreepFlag`); the Hertz numbers are kept on
     flagged rows (``invalid="keep"``) so the creep numbers are given there too, flagged.  The
     creepages follow from ``state`` (:func:`wheelset_creepages`).
@@ -773,14 +793,14 @@ def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, whee
     ----------
     table : wrprofile.contact.ContactTable
         Contact geometry per shift, with its setup.
-    wheel_load : float or array_like
+    wheel_load_n : float or array_like
         Vertical wheel load ``Q`` of the left wheel (and the right one unless
         ``wheel_load_right`` is given) [N]; ``N = Q / cos γ`` as in Hertz.
     state : WheelsetState
         Speed, yaw angle, lateral velocity, curve.
     friction : float
         ``μ`` [-].
-    young_wheel, poisson_wheel, young_rail, poisson_rail : float
+    young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail : float
         Elastic constants [MPa], [-].
     hertz_method : str
         Hertz coefficient method (``wrprofile.hertz.HERTZ_METHODS``).
@@ -794,11 +814,11 @@ def creep_along_table(table, wheel_load, state: WheelsetState, *, friction, whee
     if not isinstance(state, WheelsetState):
         raise CreepError(f"state must be a WheelsetState, not {type(state).__name__}")
     mu = _check_friction(friction)
-    G = combined_shear_modulus(young_wheel, poisson_wheel, young_rail, poisson_rail)
-    nu = combined_poisson_ratio(young_wheel, poisson_wheel, young_rail, poisson_rail)
+    G = combined_shear_modulus(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
+    nu = combined_poisson_ratio(young_wheel_mpa, poisson_wheel, young_rail_mpa, poisson_rail)
     hertz_options.setdefault("invalid", "keep")
-    hz = hertz_along_table(table, wheel_load, wheel_load_right=wheel_load_right, young_wheel=young_wheel,
-                           poisson_wheel=poisson_wheel, young_rail=young_rail, poisson_rail=poisson_rail,
+    hz = hertz_along_table(table, wheel_load_n, wheel_load_right_n=wheel_load_right_n, young_wheel_mpa=young_wheel_mpa,
+                           poisson_wheel=poisson_wheel, young_rail_mpa=young_rail_mpa, poisson_rail=poisson_rail,
                            method=hertz_method, friction=mu, **hertz_options)
     creep = wheelset_creepages(table, state)
     results = {}

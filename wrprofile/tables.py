@@ -9,6 +9,11 @@ the version that wrote it — goes into a sidecar ``PATH.json`` beside it (``con
 ``wrprofile``).  From Python the metadata is in ``DataFrame.attrs``; :func:`read_table`
 gives it back from either form.  Both files are written atomically.
 
+This module is the one writer of tables: the commands' ``-o`` (``wrprofile.cli._output``),
+``ContactTable.to_csv``, the report folders of ``analyse``/``compare``
+(:func:`write_table_pair`: CSV + sidecar and, with pyarrow, the Parquet twin) and the
+sidecars of the profile CSVs (:func:`write_sidecar`, ``wrprofile.io.write_profile``).
+
 >>> from wrprofile.tables import write_table, read_table      # doctest: +SKIP
 >>> write_table(df, "contact.csv", metadata={"table": "contact table"})
 >>> pd.read_csv("contact.csv")              # plain
@@ -27,6 +32,9 @@ __all__ = [
     "PARQUET_METADATA_KEY",
     "TABLE_FORMATS",
     "sidecar_path",
+    "write_sidecar",
+    "parquet_available",
+    "write_table_pair",
     "table_format",
     "frame",
     "csv_text",
@@ -47,6 +55,34 @@ def sidecar_path(path) -> Path:
     """The metadata sidecar of a CSV table: ``PATH.json`` (``out.csv`` -> ``out.csv.json``)."""
     p = Path(path)
     return p.with_name(p.name + SIDECAR_SUFFIX)
+
+
+def _sidecar_wanted(path) -> bool:
+    """False for a device or a named pipe (``-o /dev/null``): no ``/dev/null.json`` beside it."""
+    import os
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:  # a new file (or a dangling link: written where it points)
+        return True
+    return stat.S_ISREG(mode)
+
+
+def write_sidecar(path, metadata: dict | None) -> Path | None:
+    """Write the metadata sidecar ``PATH.json`` of the table (or profile) file ``path``.
+
+    The metadata is made JSON-safe (NaN -> null, numpy values -> Python) and gets
+    ``wrprofile_version``; the file is written atomically.  Nothing is written beside a
+    device or a named pipe (``/dev/null``); then None is returned.
+    """
+    from wrprofile._atomic import atomic_write_text
+
+    if not _sidecar_wanted(path):
+        return None
+    side = sidecar_path(path)
+    atomic_write_text(side, json.dumps(_with_version(metadata), indent=1, allow_nan=False) + "\n")
+    return side
 
 
 def table_format(path) -> str:
@@ -165,17 +201,36 @@ def write_table(data, path, *, metadata: dict | None = None, float_format: str =
     path = Path(path)
     if table_format(path) == "csv" and _numeric_columns(data) is not None:  # no pandas needed
         atomic_write_text(path, csv_text(data, float_format=float_format))
-        side = sidecar_path(path)
-        atomic_write_text(side, json.dumps(_with_version(metadata), indent=1, allow_nan=False) + "\n")
-        return [path, side]
+        return [path, *filter(None, [write_sidecar(path, metadata)])]
     df = frame(data, metadata=metadata)
     if table_format(path) == "parquet":
         atomic_write_bytes(path, _parquet_bytes(df, path))
         return [path]
     atomic_write_text(path, csv_text(df, float_format=float_format))
-    side = sidecar_path(path)
-    atomic_write_text(side, json.dumps(df.attrs, indent=1, allow_nan=False) + "\n")
-    return [path, side]
+    return [path, *filter(None, [write_sidecar(path, df.attrs)])]
+
+
+def parquet_available() -> bool:
+    """Whether ``pyarrow`` (the ``parquet`` extra) is installed."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def write_table_pair(data, folder, stem: str, *, metadata: dict | None = None,
+                     float_format: str = "%.9g") -> list[str]:
+    """Write ``folder/stem.csv`` (plain CSV + ``stem.csv.json``) and, when pyarrow is installed,
+    ``folder/stem.parquet`` (the same metadata inside): the tables of a report folder.
+
+    Returns the file names written (relative to ``folder``).
+    """
+    folder = Path(folder)
+    names = [p.name for p in write_table(data, folder / f"{stem}.csv", metadata=metadata, float_format=float_format)]
+    if parquet_available():
+        names += [p.name for p in write_table(data, folder / f"{stem}.parquet", metadata=metadata)]
+    return names
 
 
 def _pyarrow(path):
@@ -194,6 +249,11 @@ def _pyarrow(path):
 
 def _parquet_bytes(df, path) -> bytes:
     pa, pq = _pyarrow(path)
+    objects = [c for c in df.columns if df[c].dtype == object]
+    if objects:  # mixed Python objects (flag reasons, None) as strings: Arrow needs one type per column
+        df = df.copy()
+        for c in objects:
+            df[c] = df[c].astype(str)
     table = pa.Table.from_pandas(df, preserve_index=False)
     meta = dict(table.schema.metadata or {})
     meta[PARQUET_METADATA_KEY] = json.dumps(df.attrs, allow_nan=False).encode("utf-8")
