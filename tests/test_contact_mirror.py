@@ -219,8 +219,9 @@ def test_conformal_flag_and_band(shared_data):
     t = contact_table(Setup.default(), shift_grid(-3, 3, 0.5))
     assert not (t.conformal_left | t.conformal_right).any()
     assert (t.conformal_band_right > 1.0).all()  # about 4 mm at 2 µm
-    # the worn average wheel has wavy near-conformal bands
-    w = read_profile(shared_data / "contact" / "avg_wheel.whl")
+    # the worn average wheel has wavy near-conformal bands where its curve follows the noise (GCV:
+    # the default noise-level fit is smooth enough to leave none)
+    w = read_profile(shared_data / "contact" / "avg_wheel.whl", smoothing="gcv")
     tw = contact_table(Setup.from_profiles(w, standard_profile("60E1")), shift_grid(-4, 4, 0.1))
     flagged = tw.conformal_left | tw.conformal_right
     assert flagged.any()
