@@ -82,6 +82,7 @@ JUMP_ROLL_TOL = 1e-6  # [mm] |δ_R - δ_L| inside a jump cell (which branch, and
 JUMP_SUBDIVISION = 32  # two levels from a 0.1 mm cell to 1e-4 mm (0.1 / 32² = 9.8e-5)
 ROLL_TOL = 1e-8  # [mm] |δ_R - δ_L| at convergence (a roll error of ~7e-12 rad)
 POLISH_TOL = 1e-7  # [mm] lateral mismatch (and cross product of unit-ish tangents) of a converged polish
+POLISH_STEP_TOL = 1e-9  # [mm] Newton steps of the polish all below this: converged (the next is ~1e-15 mm)
 SEED_ROLL_TOL = 1e-4  # [mm] |δ_R - δ_L| for the seed rows (a roll error of ~1e-7 rad)
 STALL_RATIO = 0.1  # Newton reducing |f| by less than this factor: switch to regula falsi (kink of f)
 VERIFY_SKIP = 1.5e-5  # [rad] (0.06 mm - tolerance) / 3000 mm/rad, see _solve
@@ -124,6 +125,10 @@ class _Side:
     sr_hi: float
     dzr_tab: np.ndarray  # forward differences of zr_tab
     coarse_step: float = COARSE_STEP  # arc-length spacing of u_coarse
+    wjet: tuple = ()  # wheel curve as complex cubic pieces in the wheelset frame (_jet_table)
+    zr_pad: np.ndarray = None  # zr_tab[:-1] between +inf at both ends (the gap outside the rail is +inf)
+    dzr_pad: np.ndarray = None  # dzr_tab[:-1] between zeros
+    rjet: tuple = ()  # rail curve as complex cubic pieces in the track frame
 
 
 
@@ -152,10 +157,50 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
         ("rail", rail.content_key, side, setup.rail_angle(side), setup.gauge, setup.gauge_depth,
          setup.rail_origin_offset),
         lambda: _rail_tables(setup, side, sign))
-    return _Side(side, sign, wheel, rail, placement, setup.wheel_origin_offset, setup.r0_of(side),
+    e, r0 = setup.wheel_origin_offset, setup.r0_of(side)
+    wjet = _cached(("wjet", wheel.content_key, sign, e, r0),
+                   lambda: _jet_table(wheel, lambda a, b: (sign * a, b), lambda a, b: (sign * (e + a), r0 + b)))
+    rjet = _cached(("rjet", rail.content_key, side, placement),
+                   lambda: _jet_table(rail, lambda a, b: placement.direction_to_track(a, b, sign),
+                                      lambda a, b: placement.to_track(a, b, sign)))
+    return _Side(side, sign, wheel, rail, placement, e, r0,
                  u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse, yr, zr, sr,
                  bool(wheel.analytic and rail.analytic),
-                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0))
+                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0), wjet=wjet, rjet=rjet,
+                 zr_pad=np.concatenate(([np.inf], zr[:-1], [np.inf])),
+                 dzr_pad=np.concatenate(([0.0], np.diff(zr), [0.0])))
+
+
+def _jet_table(profile, linear, affine):
+    """The profile's cubic pieces mapped into another frame as complex polynomials
+    ``y + i z`` (``affine`` maps points, ``linear`` directions: a rotation, a mirror and a
+    translation act on the coefficients), with the coefficients of the first and second
+    derivative beside them: ``(breakpoints, inner breakpoints, (pieces, 9) complex)``.
+    One gather and twelve array operations then give point, tangent and second derivative
+    (:func:`_jet`), where the track-frame evaluation took three times as many."""
+    x, inner, c = profile._pp
+    p = [None] * 4
+    for j in range(3):
+        a, b = linear(c[:, j], c[:, 4 + j])
+        p[j] = a + 1j * b
+    a, b = affine(c[:, 3], c[:, 7])
+    p[3] = a + 1j * b
+    k = np.stack((p[0], p[1], p[2], p[3], 3.0 * p[0], 2.0 * p[1], p[2], 6.0 * p[0], 2.0 * p[1]), axis=1)
+    return x, inner, np.ascontiguousarray(k)
+
+
+def _jet(tab, s, order: int = 2):
+    """Point, tangent and (``order`` 2) second derivative at arc lengths ``s`` of a
+    :func:`_jet_table` curve, each complex ``y + i z`` (Horner's scheme on the piece)."""
+    x, inner, K = tab
+    i = np.searchsorted(inner, s, side="right")  # piece index, ends extrapolated
+    t = s - x[i]
+    k = K[i]
+    v = ((k[..., 0] * t + k[..., 1]) * t + k[..., 2]) * t + k[..., 3]
+    d1 = (k[..., 4] * t + k[..., 5]) * t + k[..., 6]
+    if order < 2:
+        return v, d1
+    return v, d1, k[..., 7] * t + k[..., 8]
 
 
 def _wheel_tables(wheel):
@@ -208,11 +253,9 @@ def _gap(sd: _Side, u, zw, y, c, s):
     Z = sd.r0 + zw
     x = (sd.sign * (y + Y * c - Z * s) - sd.yr_tab[0]) * (1.0 / _DENSE)
     i = np.floor(x)
-    out = (i < 0) | (i > sd.yr_tab.size - 2)
-    i = _clip(i, 0, sd.yr_tab.size - 2).astype(np.intp)
-    gap = sd.zr_tab[i] + (x - i) * sd.dzr_tab[i] - (Y * s + Z * c)
-    gap[out] = np.inf
-    return gap
+    # cells -1 and n - 1 (and beyond) are the padding: +inf, slope 0
+    j = _clip(i, -1.0, sd.yr_tab.size - 1.0).astype(np.intp) + 1
+    return sd.zr_pad[j] + (x - i) * sd.dzr_pad[j] - (Y * s + Z * c)
 
 
 def _coarse_slice(sd: _Side, y, c, s) -> slice:
@@ -310,18 +353,15 @@ def _fine(sd: _Side, sc, y, c, s):
 
 def _wheel_jet(sd: _Side, sw, y, c, s):
     """Wheel point, tangent and second-derivative vectors at arc length ``sw``, track frame."""
-    yw, zw, y1, z1, y2, z2 = sd.wheel.curve_jet(sw)
-    g = sd.sign
-    Y, Z = g * (sd.e + yw), sd.r0 + zw
-    return ((y + Y * c - Z * s, Y * s + Z * c),
-            (g * y1 * c - z1 * s, g * y1 * s + z1 * c),
-            (g * y2 * c - z2 * s, g * y2 * s + z2 * c))
+    rot = c + 1j * s
+    p, d1, d2 = _jet(sd.wjet, sw)
+    p, d1, d2 = p * rot, d1 * rot, d2 * rot
+    return (y + p.real, p.imag), (d1.real, d1.imag), (d2.real, d2.imag)
 
 
 def _rail_jet(sd: _Side, sr):
-    yr, zr, y1, z1, y2, z2 = sd.rail.curve_jet(sr)
-    pl, g = sd.placement, sd.sign
-    return pl.to_track(yr, zr, g), pl.direction_to_track(y1, z1, g), pl.direction_to_track(y2, z2, g)
+    p, d1, d2 = _jet(sd.rjet, sr)
+    return (p.real, p.imag), (d1.real, d1.imag), (d2.real, d2.imag)
 
 
 def _start(sd: _Side, sw, y, c, s):
@@ -333,45 +373,67 @@ def _start(sd: _Side, sw, y, c, s):
     return sw, sr
 
 
+def _newton_tangent(sd: _Side, sw, sr, y, rot, iterations, lim, sw_max, sr_max):
+    """The Newton steps of :func:`_polish` (a step longer than ``lim`` or not finite is not taken)."""
+    for it in range(iterations):
+        pw, tw, aw = _jet(sd.wjet, sw)
+        tw = tw * rot
+        pr, tr, ar = _jet(sd.rjet, sr)
+        f1 = (pw * rot).real + y - pr.real
+        ctw = tw.conjugate()
+        f2 = (ctw * tr).imag
+        j11, mj12 = tw.real, tr.real  # j12 = -tr.real
+        j21 = ((aw * rot).conjugate() * tr).imag
+        j22 = (ctw * ar).imag
+        det = j11 * j22 + mj12 * j21
+        dsw = (f1 * j22 + f2 * mj12) / det
+        dsr = (j11 * f2 - j21 * f1) / det
+        ok = (np.abs(dsw) < lim) & np.isfinite(dsr)
+        if ok.all():
+            sw = _clip(sw - dsw, 0.0, sw_max)
+            sr = _clip(sr - dsr, 0.0, sr_max)
+            # converged: the next (quadratic) step would be below 1e-15 mm
+            if it < iterations - 1 and np.abs(dsw).max() < POLISH_STEP_TOL and np.abs(dsr).max() < POLISH_STEP_TOL:
+                break
+        else:
+            sw = np.where(ok, _clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
+            sr = np.where(ok, _clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
+    return sw, sr
+
+
 def _polish(sd: _Side, sw, sr, y, c, s, iterations):
     """Newton's method for the common tangent on the exact curves.
 
     Unknowns: wheel and rail arc lengths.  Equations: equal lateral position in the
     track frame, and parallel tangents (zero cross product).  Returns the arc lengths
     and the gap ``z_rail - z_wheel`` there (wheelset centre at ``z = 0``).
+
+    Written in complex numbers ``y + i z``: the roll is a multiplication by
+    ``cos φ + i sin φ`` and the cross product ``a_y b_z - a_z b_y`` is ``Im(conj(a) b)``.
     """
     sw_max, sr_max = sd.wheel.arc_length[-1], sd.rail.arc_length[-1]
+    lim = 2 * COARSE_STEP
+    rot = c + 1j * s
     sw0 = sw
-    for _ in range(iterations):
-        (wy, wz), (ty_w, tz_w), (ay_w, az_w) = _wheel_jet(sd, sw, y, c, s)
-        (ry, rz), (ty_r, tz_r), (ay_r, az_r) = _rail_jet(sd, sr)
-        f1 = wy - ry
-        f2 = ty_w * tz_r - tz_w * ty_r
-        j11, j12 = ty_w, -ty_r
-        j21 = ay_w * tz_r - az_w * ty_r
-        j22 = ty_w * az_r - tz_w * ay_r
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            det = j11 * j22 - j12 * j21
-            dsw = (f1 * j22 - f2 * j12) / det
-            dsr = (j11 * f2 - j21 * f1) / det
-        ok = np.isfinite(dsw) & np.isfinite(dsr) & (np.abs(dsw) < 2 * COARSE_STEP)
-        sw = np.where(ok, _clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
-        sr = np.where(ok, _clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        sw, sr = _newton_tangent(sd, sw, sr, y, rot, iterations, lim, sw_max, sr_max)
     # fall back to the grid estimate where Newton wandered off (more than a coarse cell away)
-    bad = np.abs(sw - sw0) > 2 * COARSE_STEP
+    bad = np.abs(sw - sw0) > lim
     if bad.any():
         sw = np.where(bad, sw0, sw)
-        wy = _wheel_jet(sd, sw, y, c, s)[0][0]
+        wy = y + (_jet(sd.wjet, sw, 0)[0] * rot).real
         sr = np.where(bad, np.interp(sd.sign * wy, sd.yr_tab, sd.sr_tab), sr)
-    (wy, wz), (ty_w, tz_w), _ = _wheel_jet(sd, sw, y, c, s)
-    (ry, rz), (ty_r, tz_r), _ = _rail_jet(sd, sr)
+    pw, tw = _jet(sd.wjet, sw, 1)
+    pw, tw = pw * rot, tw * rot
+    pr, tr = _jet(sd.rjet, sr, 1)
+    wy, wz = y + pw.real, pw.imag
     # a gap is only meaningful between points above each other: where Newton has not
     # converged, take the rail point below the wheel point (table) and say so
-    converged = (np.abs(wy - ry) < POLISH_TOL) & (np.abs(ty_w * tz_r - tz_w * ty_r) < POLISH_TOL) & ~bad
+    converged = (np.abs(wy - pr.real) < POLISH_TOL) & (np.abs((tw.conjugate() * tr).imag) < POLISH_TOL) & ~bad
     if not converged.all():
         sr = np.where(converged, sr, np.interp(sd.sign * wy, sd.yr_tab, sd.sr_tab))
-        (ry, rz), _, _ = _rail_jet(sd, sr)
-    return sw, sr, rz - wz, (wy, wz, ty_w, tz_w), converged
+        pr = _jet(sd.rjet, sr, 1)[0]
+    return sw, sr, pr.imag - wz, (wy, wz, tw.real, tw.imag), converged
 
 
 @dataclass
@@ -959,7 +1021,27 @@ def _near_contact_band(sd: _Side, sw, delta, y, c, s) -> np.ndarray:
     well-defined lowest point and is not flagged.  The thresholds are this library's
     choice (2 µm: the order of the residual noise of a smoothed measured profile).
     """
-    m = int(round(_BAND_REACH / _BAND_STEP))
+    band = np.zeros(sw.size)
+    wavy = np.zeros(sw.size, dtype=bool)
+    # a narrow window first; the rows whose band reaches its edge again on the full reach
+    # (the same points, so the same result: the band is the run of near points about the contact)
+    rows = np.arange(sw.size)
+    for reach in (_BAND_FIRST_REACH, _BAND_REACH):
+        b, w, edge = _band_scan(sd, sw[rows], delta[rows], y[rows], c[rows], s[rows], reach)
+        band[rows], wavy[rows] = b, w
+        if reach == _BAND_REACH or not edge.any():
+            break
+        rows = rows[edge]
+    return band, wavy
+
+
+_BAND_FIRST_REACH = 2.0  # [mm] arc length of the first window of the band scan
+
+
+def _band_scan(sd: _Side, sw, delta, y, c, s, reach):
+    """:func:`_near_contact_band` on a window of ``reach`` mm either side; also whether the
+    run of near points reaches the end of the window (then a wider window can change it)."""
+    m = int(round(reach / _BAND_STEP))
     off = _BAND_STEP * np.arange(-m, m + 1)
     sk = _clip(sw[:, None] + off, sd.sw_tab[0], sd.sw_tab[-1])
     u = np.interp(sk, sd.sw_tab, sd.u_tab)
@@ -980,7 +1062,7 @@ def _near_contact_band(sd: _Side, sw, delta, y, c, s) -> np.ndarray:
     jc = cols[1:-1]
     inside = (jc >= left[:, None]) & (jc <= right[:, None]) & (np.abs(jc - m) * _BAND_STEP >= CONFORMAL_SEPARATION)
     wavy = np.any(inner & inside, axis=1)
-    return band, wavy
+    return band, wavy, (left == 0) | (right == off.size - 1)
 
 
 DENSE_COARSE_STEP = 0.2  # [mm] arc-length spacing of the verification grid (error h² κ / 8 <= 0.5 µm at R10)
@@ -1113,8 +1195,11 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
 
 
 def _evaluate(sides, y, roll, tolerance, phi0=None, equilibria: bool = True, roll_tol: float | None = None,
-              verify_dense: bool = True):
+              verify_dense: bool = True, lean: bool = False):
     """Solve the contact at shifts ``y``; returns roll, both side states and both sides' quantities.
+
+    ``lean``: only the quantities the jump search reads (``wheel_contact_y`` and ``r``),
+    not the radii, the near-contact band and the secondary point of every probe.
 
     For many shifts with roll, every ``_SEED_STRIDE``-th shift is solved first and its roll
     angles, interpolated, start the solution at all shifts: most then need one full
@@ -1142,9 +1227,18 @@ def _evaluate(sides, y, roll, tolerance, phi0=None, equilibria: bool = True, rol
         phi, sl, sr = _lowest_equilibrium(sides, y, phi, sl, sr, tolerance)
     if verify_dense:
         phi, sl, sr = _verify_dense(sides, y, roll, tolerance, phi, sl, sr)
+    if lean:
+        return phi, sl, sr, _contact_position(sides[0], sl), _contact_position(sides[1], sr)
     ql = _quantities(sides[0], sl, y, phi, tolerance)
     qr = _quantities(sides[1], sr, y, phi, tolerance)
     return phi, sl, sr, ql, qr
+
+
+def _contact_position(sd: _Side, st: _SideState) -> dict:
+    """The primary wheel contact's lateral position and rolling radius (as :func:`_quantities`)."""
+    sw = st.sw[np.arange(st.primary.size), st.primary]
+    yw, zw, *_ = sd.wheel.curve_jet(sw)
+    return {"wheel_contact_y": yw, "r": sd.r0 + zw}
 
 
 def _bisect_jumps(sides, roll, tolerance, k, a, b, ua, ub, da, db, pha, phb) -> list:
@@ -1165,7 +1259,7 @@ def _bisect_jumps(sides, roll, tolerance, k, a, b, ua, ub, da, db, pha, phb) -> 
         # equilibria are searched as on the grid rows (else a higher one can be recorded
         # as a jump's limit)
         phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, guess.ravel(), equilibria=True,
-                                        roll_tol=JUMP_ROLL_TOL)
+                                        roll_tol=JUMP_ROLL_TOL, lean=True)
         phm = phm.reshape(pts.shape)
         um = np.where(k[:, None] == 0, qlm["wheel_contact_y"].reshape(pts.shape),
                       qrm["wheel_contact_y"].reshape(pts.shape))
@@ -1190,6 +1284,50 @@ def _bisect_jumps(sides, roll, tolerance, k, a, b, ua, ub, da, db, pha, phb) -> 
         jumps.append(ContactJump(float(0.5 * (a[i] + b[i])), _SIDES[int(k[i])], float(ua[i]), float(ub[i]),
                                  float(da[i]), float(db[i]), float(b[i] - a[i])))
     return jumps
+
+
+def _probe_jumps(sides, roll, tolerance, k, a, b, ua, ub, pha, phb, guess):
+    """The subdivision's last cell solved first: around the estimate ``guess`` of each jump.
+
+    Where :func:`_cross` has no converged crossing (a branch without a converged common
+    tangent, near-conformal contact), its Newton estimate of the shift, or the shift where
+    a third branch was found, is usually within a few µm of the jump.  The states at
+    ``guess ± JUMP_RESOLUTION / 2`` (one batched solve for all such cells, the roll
+    started between the cell's ends as in :func:`_bisect_jumps`) are the ends of the last
+    subdivision cell when side ``k``'s contact moves there by more than ``JUMP_CONFIRM``
+    from ``ua`` to ``ub``'s side; then the jump is recorded as :func:`_bisect_jumps` would
+    (middle of the cell, the Δr of its ends, ``bracket`` its width).  The other cells
+    (returned indices) are subdivided.
+    """
+    n = k.size
+    if n == 0:
+        return [], np.arange(0)
+    h = 0.5 * JUMP_RESOLUTION * (1.0 - 1e-9)
+    g = np.where(np.isfinite(guess), guess, 0.5 * (a + b))
+    lo = np.minimum(np.maximum(g - h, a), b - 2 * h)
+    hi = lo + 2 * h
+    ok = (hi - lo > 0) & (lo > a) & (hi < b)
+    if not ok.any():
+        return [], np.arange(n)
+    m = np.flatnonzero(ok)
+    pts = np.column_stack((lo[m], hi[m]))
+    frac = (pts - a[m, None]) / (b[m] - a[m])[:, None]
+    pg = pha[m, None] + (phb[m] - pha[m])[:, None] * frac
+    phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, pg.ravel(), equilibria=True,
+                                    roll_tol=JUMP_ROLL_TOL, lean=True)
+    um = np.where(k[m, None] == 0, qlm["wheel_contact_y"].reshape(pts.shape), qrm["wheel_contact_y"].reshape(pts.shape))
+    dm = (qrm["r"] - qlm["r"]).reshape(pts.shape)
+    # the jump is inside: a move of more than JUMP_CONFIRM across the probe, and the ends on
+    # the branches of the cell's ends (nearer to ua below and to ub above)
+    move = np.abs(um[:, 1] - um[:, 0]) > JUMP_CONFIRM
+    below = np.abs(um[:, 0] - ua[m]) < np.abs(um[:, 0] - ub[m])
+    above = np.abs(um[:, 1] - ub[m]) < np.abs(um[:, 1] - ua[m])
+    hit = move & below & above
+    jumps = [ContactJump(float(0.5 * (pts[i, 0] + pts[i, 1])), _SIDES[int(k[m[i]])], float(um[i, 0]), float(um[i, 1]),
+                         float(dm[i, 0]), float(dm[i, 1]), float(pts[i, 1] - pts[i, 0])) for i in np.flatnonzero(hit)]
+    done = np.zeros(n, dtype=bool)
+    done[m[hit]] = True
+    return jumps, np.flatnonzero(~done)
 
 
 JUMP_NEWTON_ITER = 12  # Newton steps for the crossing of two branches
@@ -1508,19 +1646,19 @@ def _find_jumps(sides, y, phi, states, ql, qr, roll, tolerance, first_cell: int 
                 split[c], ysplit[c], psplit[c] = True, yv[i], pv[i]
         failed = ~solved & ~split
         if failed.any():
-            fallback.append((k[failed], _take_ends(a_end, failed), _take_ends(b_end, failed)))
+            fallback.append((k[failed], _take_ends(a_end, failed), _take_ends(b_end, failed), yv[:k.size][failed]))
         if not split.any():
             k = k[:0]
             break
         sidx = np.flatnonzero(split)
         if _round == JUMP_SPLIT_ROUNDS:
-            fallback.append((k[sidx], _take_ends(a_end, sidx), _take_ends(b_end, sidx)))
+            fallback.append((k[sidx], _take_ends(a_end, sidx), _take_ends(b_end, sidx), ysplit[sidx]))
             break
         ym = ysplit[sidx]
         # never exactly at a cell end
         ym = np.clip(ym, a_end.y[sidx] + 1e-9, b_end.y[sidx] - 1e-9)
         phm, slm, srm, qlm, qrm = _evaluate(sides, ym, roll, tolerance, psplit[sidx] if roll else None,
-                                            equilibria=False)
+                                            equilibria=False, lean=True)
         mid = _ends_of(ym, phm, (slm, srm), (qlm, qrm), np.arange(ym.size))
         a_sub, b_sub = _take_ends(a_end, sidx), _take_ends(b_end, sidx)
         k0 = k[sidx]
@@ -1532,13 +1670,22 @@ def _find_jumps(sides, y, phi, states, ql, qr, roll, tolerance, first_cell: int 
         k = np.r_[k0[left], k0[right]]
         a_end = _cat_ends(_take_ends(a_sub, left), _take_ends(mid, right))
         b_end = _cat_ends(_take_ends(mid, left), _take_ends(b_sub, right))
-    for kf, ae, be in fallback:
+    if fallback:
+        kf = np.concatenate([f[0] for f in fallback])
+        ae, be = fallback[0][1], fallback[0][2]
+        for f in fallback[1:]:
+            ae, be = _cat_ends(ae, f[1]), _cat_ends(be, f[2])
+        guess = np.concatenate([f[3] for f in fallback])
         da = ae.r[1] - ae.r[0]
         db = be.r[1] - be.r[0]
         ua = np.where(kf == 0, ae.u[0], ae.u[1])
         ub = np.where(kf == 0, be.u[0], be.u[1])
-        jumps += _bisect_jumps(sides, roll, tolerance, kf, ae.y.astype(float), be.y.astype(float), ua, ub, da, db,
-                               ae.phi, be.phi)
+        ya, yb = ae.y.astype(float), be.y.astype(float)
+        found, rest = _probe_jumps(sides, roll, tolerance, kf, ya, yb, ua, ub, ae.phi, be.phi, guess)
+        jumps += found
+        r = rest
+        jumps += _bisect_jumps(sides, roll, tolerance, kf[r], ya[r], yb[r], ua[r], ub[r], da[r], db[r],
+                               ae.phi[r], be.phi[r])
     return _dedupe_jumps(jumps)
 
 
