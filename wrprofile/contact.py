@@ -468,13 +468,17 @@ def _local_coarse(sd: _Side, sw, y, c, s) -> np.ndarray:
     return sd.s_coarse[idx[np.arange(idx.shape[0]), np.argmin(g, axis=1)]]
 
 
-def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) -> _SideState:
+def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None,
+                research: bool | None = None) -> _SideState:
     """Contact on one side at shifts ``y`` and roll ``phi``.
 
     Without ``prev`` a full search (coarse, fine, polish); with ``prev`` the coarse search
     only within ``LOCAL_COARSE`` points of each previous candidate, then fine and polish as
     in the full search, so the result does not depend on where the iteration came from
-    (used once the roll angle has nearly converged).
+    (used once the roll angle has nearly converged).  ``research`` (default: for measured
+    profiles) says whether that local search is made; without it the previous points are
+    polished (the local search only where that does not converge), as for exact
+    definitions, which have one stationary point per basin.
     """
     c, s = np.cos(phi), np.sin(phi)
     if prev is None:
@@ -484,7 +488,9 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
     else:
         keep = prev.keep
         rk, ck = np.nonzero(keep)
-    if prev is not None and sd.analytic:
+    if research is None:
+        research = not sd.analytic
+    if prev is not None and not research:
         # exact definitions have one stationary point per basin: polishing the previous
         # point is enough (and keeps the S1002/60E1 sweep fast)
         sw0, sr0, iterations = prev.sw[rk, ck], prev.sr[rk, ck], 3
@@ -498,7 +504,7 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
         sw0, sr0 = _start(sd, swf, y[rk], c[rk], s[rk])
         iterations = 4
     swk, srk, gk, (wyk, wzk, tyk, tzk), conv = _polish(sd, sw0, sr0, y[rk], c[rk], s[rk], iterations)
-    if prev is not None and sd.analytic and not conv.all():
+    if prev is not None and not research and not conv.all():
         # polishing the previous point did not converge: search around it as for measured data
         m = np.flatnonzero(~conv)
         sc = _local_coarse(sd, prev.sw[rk[m], ck[m]], y[rk[m]], c[rk[m]], s[rk[m]])
@@ -524,7 +530,7 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None) ->
 
 
 def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0, *,
-           roll_tol: float = None, verify: bool = True):
+           roll_tol: float = None, verify: bool = True, fast: bool = True):
     """Both sides for shifts ``y``: roll angle and side states.
 
     Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ`` except on steep
@@ -534,6 +540,11 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     Illinois variant of regula falsi on the bracket.  Rows whose roll changes by less
     than ``LOCAL_ROLL_STEP`` only polish the candidates already found; the others search
     the whole profiles again.
+
+    Measured profiles (``fast``): the local steps polish the previous points, and at the
+    converged roll every row is searched again around its candidates (as every local
+    step did before, ``fast=False``); the rows where that moves a point so that the roll
+    is no longer converged are solved again with the search in every step.
     """
     L, R = sides
     n = y.size
@@ -550,8 +561,13 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     flo, fhi = np.full(n, np.nan), np.full(n, np.nan)
     side_prev = np.zeros(n, dtype=np.int8)  # which bracket end moved last (+1 lo, -1 hi)
     f_prev = np.full(n, np.inf)
+    phi_last = np.full(n, np.nan)  # the roll of the previous step
     active = np.arange(n)
     cur_l, cur_r = sl, sr_
+    measured = not (L.analytic and R.analytic)
+    research = False if (fast and measured) else None
+    searched = np.ones(n, dtype=bool)  # the row's state comes from a search at its roll
+    tol_f = ROLL_TOL if roll_tol is None else roll_tol
     for it in range(120):
         pa = phi[active]
         f = cur_r.delta - cur_l.delta
@@ -563,7 +579,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         if it > 0:
             sl.put(active, cur_l)
             sr_.put(active, cur_r)
-        done = np.abs(f) < (ROLL_TOL if roll_tol is None else roll_tol)
+        done = np.abs(f) < tol_f
         # update the bracket; Illinois: halve the stale end's value when one end moves twice
         up = f > 0
         sp = side_prev[active]
@@ -584,6 +600,12 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         stall = known & (np.abs(f) > STALL_RATIO * f_prev[active])
         use_newton = np.isfinite(newton) & (newton > la) & (newton < ha) & ~stall
         new = np.where(use_newton, newton, falsi)
+        # no bracket yet and |f| growing: the local derivative points the wrong way (a bump
+        # of f on a worn flank); step on in the same direction, four times further each time
+        expand = ~known & (np.abs(f) >= f_prev[active]) & (np.abs(pa - phi_last[active]) > 0)
+        if expand.any():
+            new = np.where(expand, pa + 4.0 * (pa - phi_last[active]), new)
+        phi_last[active] = pa
         new = np.where((new > la) & (new < ha), new, 0.5 * (la + ha))
         if it >= 40:  # slow progress (a discontinuity of f): plain bisection converges surely
             new = 0.5 * (la + ha)
@@ -598,9 +620,12 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         rows_local, rows_full = active[small], active[~small]
         parts_l, parts_r = [], []
         if rows_local.size:
-            parts_l.append(_solve_side(L, y[rows_local], phi[rows_local], tolerance, sl.take(rows_local)))
-            parts_r.append(_solve_side(R, y[rows_local], phi[rows_local], tolerance, sr_.take(rows_local)))
+            parts_l.append(_solve_side(L, y[rows_local], phi[rows_local], tolerance, sl.take(rows_local), research))
+            parts_r.append(_solve_side(R, y[rows_local], phi[rows_local], tolerance, sr_.take(rows_local), research))
+            if research is False:
+                searched[rows_local] = False
         if rows_full.size:
+            searched[rows_full] = True
             parts_l.append(_solve_side(L, y[rows_full], phi[rows_full], tolerance))
             parts_r.append(_solve_side(R, y[rows_full], phi[rows_full], tolerance))
             phi_full[rows_full] = phi[rows_full]
@@ -608,6 +633,22 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         cur_l, cur_r = _concat(parts_l), _concat(parts_r)
     else:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at {active.size} shift(s), e.g. y = {y[active[0]]:.4f} mm")
+    if research is False and not searched.all():
+        # the search around the candidates at the converged roll (measured profiles)
+        rows = np.flatnonzero(~searched)
+        l2 = _solve_side(L, y[rows], phi[rows], tolerance, sl.take(rows), True)
+        r2 = _solve_side(R, y[rows], phi[rows], tolerance, sr_.take(rows), True)
+        sl.put(rows, l2)
+        sr_.put(rows, r2)
+        again = np.abs(r2.delta - l2.delta) >= tol_f
+        if again.any():
+            rows = rows[again]
+            b = None if bracket is None else (bracket[0][rows], bracket[1][rows])
+            p2, l3, r3 = _solve(sides, y[rows], True, tolerance, phi[rows], b, depth, roll_tol=roll_tol, verify=False,
+                                fast=False)
+            phi[rows] = p2
+            sl.put(rows, l3)
+            sr_.put(rows, r3)
     # The polish-only iterations follow the candidates found at the start; if the roll moved
     # far from there, another basin may now be lower.  The coarse grid (error below
     # VERIFY_MARGIN) shows it; such rows are solved again from a full search at their roll.
