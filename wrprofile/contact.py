@@ -375,6 +375,7 @@ def _start(sd: _Side, sw, y, c, s):
 
 def _newton_tangent(sd: _Side, sw, sr, y, rot, iterations, lim, sw_max, sr_max):
     """The Newton steps of :func:`_polish` (a step longer than ``lim`` or not finite is not taken)."""
+    frozen = None
     for it in range(iterations):
         pw, tw, aw = _jet(sd.wjet, sw)
         tw = tw * rot
@@ -389,15 +390,22 @@ def _newton_tangent(sd: _Side, sw, sr, y, rot, iterations, lim, sw_max, sr_max):
         dsw = (f1 * j22 + f2 * mj12) / det
         dsr = (j11 * f2 - j21 * f1) / det
         ok = (np.abs(dsw) < lim) & np.isfinite(dsr)
+        if frozen is not None:
+            ok &= ~frozen
         if ok.all():
             sw = _clip(sw - dsw, 0.0, sw_max)
             sr = _clip(sr - dsr, 0.0, sr_max)
-            # converged: the next (quadratic) step would be below 1e-15 mm
-            if it < iterations - 1 and np.abs(dsw).max() < POLISH_STEP_TOL and np.abs(dsr).max() < POLISH_STEP_TOL:
-                break
         else:
             sw = np.where(ok, _clip(sw - np.where(ok, dsw, 0.0), 0.0, sw_max), sw)
             sr = np.where(ok, _clip(sr - np.where(ok, dsr, 0.0), 0.0, sr_max), sr)
+        if it < iterations - 1:
+            # a row whose step was below POLISH_STEP_TOL has converged (the next, quadratic,
+            # step would be ~1e-15 mm) and is left alone: a decision per row, so mirrored
+            # rows stay bitwise mirrored whatever the other rows do
+            small = ok & (np.abs(dsw) < POLISH_STEP_TOL) & (np.abs(dsr) < POLISH_STEP_TOL)
+            frozen = small if frozen is None else (frozen | small)
+            if frozen.all():
+                break
     return sw, sr
 
 
