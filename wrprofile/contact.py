@@ -32,8 +32,8 @@ Multiple contact points (§2.2): every candidate whose polished gap is within
 best other one is reported as the secondary point with its gap.  Contact jumps: where
 the primary contact point moves by more than ``JUMP_DETECT`` mm between neighbouring
 shifts, the jump is solved as the crossing of the two contact branches (Newton on shift
-and roll, :func:`_cross`), or, where a branch has no converged common tangent, located by
-subdivision to ``JUMP_RESOLUTION`` (1e-4 mm).  Mirror-symmetric setups on symmetric
+and roll, :func:`_cross`), or, where a branch has no converged common tangent, located to
+``JUMP_RESOLUTION`` (1e-4 mm) by a probe at the Newton estimate or by subdivision.  Mirror-symmetric setups on symmetric
 grids are solved for ``y >= 0`` and mirrored (:func:`_evaluate_grid`).
 """
 
@@ -1618,7 +1618,8 @@ def _find_jumps(sides, y, phi, states, ql, qr, roll, tolerance, first_cell: int 
     (:func:`_cross`, a few Newton steps for all cells together, to about 1e-11 mm); the
     crossing is accepted when no other point of either wheel is lower there (checked by a
     full search of both profiles).  Where a third branch is lower, the cell is split there
-    and both halves are solved again; where Newton fails, the cell is located by
+    and both halves are solved again; where Newton fails, the cell is probed at the Newton
+    estimate (:func:`_probe_jumps`) and, where the jump is not there, located by
     subdivision to ``JUMP_RESOLUTION`` (:func:`_bisect_jumps`).  The jump's Δr before and
     after are those of the two branches at the crossing, i.e. the limits of Δr from below
     and above.
