@@ -93,7 +93,7 @@ def _materials(args) -> dict:
     from wrprofile.hertz import STEEL_POISSON_RATIO
 
     nu = args.poisson if args.poisson is not None else STEEL_POISSON_RATIO
-    return dict(young_wheel=args.young_wheel_mpa, poisson_wheel=nu, young_rail=args.young_rail_mpa, poisson_rail=nu)
+    return dict(young_wheel_mpa=args.young_wheel_mpa, poisson_wheel=nu, young_rail_mpa=args.young_rail_mpa, poisson_rail=nu)
 
 
 def run(args) -> int:
@@ -148,8 +148,8 @@ def _state(args):
     if not args.curve_radius_m > 0:
         raise CreepError(f"--curve-radius-m {args.curve_radius_m}: the radius must be positive (omit it for tangent "
                          "track)")
-    return WheelsetState(speed=args.speed_kmh / 3.6e-3, yaw_angle=args.yaw_angle_mrad * 1e-3,
-                         lateral_velocity=args.lateral_velocity_ms * 1e3, curve_radius=args.curve_radius_m * 1e3,
+    return WheelsetState(speed_mm_s=args.speed_kmh / 3.6e-3, yaw_angle_rad=args.yaw_angle_mrad * 1e-3,
+                         lateral_velocity_mm_s=args.lateral_velocity_ms * 1e3, curve_radius_mm=args.curve_radius_m * 1e3,
                          outer_rail=args.outer_rail)
 
 
@@ -173,8 +173,8 @@ def _run_pair(args) -> int:
             loads[side] = np.where(np.isfinite(q) & (q > 0), q, n)
         q_left, q_right = loads["left"], loads["right"]
     res = creep_along_table(
-        table, q_left, state, wheel_load_right=q_right, friction=args.friction, hertz_method=args.hertz_method,
-        flange_threshold=math.radians(args.flange_threshold_deg), curvature_tolerance=args.curvature_tolerance,
+        table, q_left, state, wheel_load_right_n=q_right, friction=args.friction, hertz_method=args.hertz_method,
+        flange_threshold_rad=math.radians(args.flange_threshold_deg), curvature_tolerance=args.curvature_tolerance,
         load_sharing=args.load_sharing, **_materials(args),
     )
     columns = res.columns()
