@@ -185,7 +185,7 @@ def ten_noisy_copies(tmp_path_factory):
 def test_conicity_spread_over_ten_seeds(ten_noisy_copies, noise_free, n):
     ref, _ = noise_free
     values = [t for t, _ in ten_noisy_copies[n]]
-    # measured: spread 0.0041 (800 points) and 0.0046 (1535), largest deviation 0.0028 for both
+    # measured: spread 0.0041 (800 points) and 0.0042 (1535), largest deviation 0.0026 for both
     assert max(values) - min(values) <= 0.01
     assert max(abs(v - ref) for v in values) <= 0.005
 
