@@ -432,7 +432,27 @@ def gauge_point_of(rail: Profile, depth: float) -> float:
 
 
 def rail_placement(setup: Setup, side: str) -> RailPlacement:
-    """Steps 1–4 for one rail of ``setup`` (``side`` = ``"left"`` or ``"right"``)."""
+    """Steps 1–4 for one rail of ``setup`` (``side`` = ``"left"`` or ``"right"``).
+
+    Cached by the rail's curve and the setup values the steps use (a fleet places the same
+    rail for every pair).
+    """
+    rail = setup.rail(side)
+    key = (rail.content_key, rail.kind, setup.inclination.angle, bool(setup.rail_data_inclined(side)),
+           setup.rail_angle(side), setup.rail_origin_offset, setup.gauge_depth, setup.gauge)
+    hit = _PLACEMENTS.get(key)
+    if hit is None:
+        hit = _rail_placement(setup, side)
+        if len(_PLACEMENTS) >= 64:
+            _PLACEMENTS.pop(next(iter(_PLACEMENTS)))
+        _PLACEMENTS[key] = hit
+    return hit
+
+
+_PLACEMENTS: dict = {}
+
+
+def _rail_placement(setup: Setup, side: str) -> RailPlacement:
     rail = setup.rail(side)
     inclined = incline(rail, setup.inclination, already_inclined=setup.rail_data_inclined(side))
     levelled, dz = level(inclined)

@@ -328,6 +328,38 @@ def _need_kind(profile: Profile, kind: str, what: str) -> None:
         raise ProfileKindError(f"{profile.label}: {what} needs a {kind} profile, got a {profile.kind}")
 
 
+#: Measures already computed, by curve (``Profile.content_key``: points, smoothing, analytic), kind
+#: and arguments.  A fleet pair asks for the same wheel's measures five times (its row, the fit
+#: check of the setup for both wheels, TG - SR for both) and for the same rail's top and gauge
+#: point on every pair; copies of a profile (other side, other name) share the entry.  The
+#: results are immutable (frozen dataclasses, floats); an error is not kept (its message names
+#: the profile).  Oldest entries go first beyond :data:`_MEMO_SIZE`.
+_MEMO: dict = {}
+_MEMO_SIZE = 512
+
+
+def _memoised(fn):
+    """``fn(profile, ...)`` computed once per curve, kind and arguments (:data:`_MEMO`)."""
+
+    @functools.wraps(fn)
+    def memo(profile, *args, **kwargs):
+        if not isinstance(profile, Profile):
+            return fn(profile, *args, **kwargs)
+        try:
+            key = (fn.__name__, profile.content_key, profile.kind, args, tuple(sorted(kwargs.items())))
+            hit = _MEMO.get(key)
+        except TypeError:  # an unhashable argument: no memo
+            return fn(profile, *args, **kwargs)
+        if hit is None:
+            hit = fn(profile, *args, **kwargs)
+            if len(_MEMO) >= _MEMO_SIZE:
+                _MEMO.pop(next(iter(_MEMO)))
+            _MEMO[key] = hit
+        return hit
+
+    return memo
+
+
 # ============================================================================ wheels
 @dataclass(frozen=True)
 class WheelMeasures:
@@ -395,6 +427,7 @@ def _check_reference(flange_back: str) -> None:
         raise ProfileError(f"flange_back must be one of {FLANGE_BACK_REFERENCES}, got {flange_back!r}")
 
 
+@_memoised
 def wheel_measures(
     profile: Profile,
     *,
@@ -579,6 +612,7 @@ def _top(sc: _Scan) -> float:
     return sc.stationary(1, 0, sc.s.size - 1, maximum=False)
 
 
+@_memoised
 def highest_point(profile: Profile) -> tuple[float, float]:
     """The highest point (smallest ``z``) of the curve, ``(y, z)`` [mm].
 
@@ -617,6 +651,7 @@ class GaugePoint(NamedTuple):
         return float(self.y)
 
 
+@_memoised
 def gauge_point(profile: Profile, depth: float = GAUGE_DEPTH) -> GaugePoint:
     """The gauge point ``(y, z)`` of a rail [mm].
 

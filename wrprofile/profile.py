@@ -39,6 +39,7 @@ profile is also a graph ``z(y)``; ``z_at``, ``slope`` and ``curvature`` evaluate
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -214,11 +215,11 @@ class Profile(Display):
             raise ProfileError(f"side must be one of {SIDES}, got {side!r}")
         if side == self.side:
             return self
-        other = replace(self, side=side)
-        # same points, same curve: share the (possibly expensive) spline fit
-        for key in ("arc_length", "_splines", "_graph", "_pp", "noise_mm"):
-            if key in self.__dict__:
-                other.__dict__[key] = self.__dict__[key]
+        # same points, same curve: no second validation of the points (2-3 ms for a measured
+        # profile, twice per fleet pair), and the (possibly expensive) spline fit and every
+        # cached property are shared - none depends on the side
+        other = copy.copy(self)
+        object.__setattr__(other, "side", side)
         return other
 
     def with_points(self, y, z, *steps: str, name: str | None = None) -> "Profile":
