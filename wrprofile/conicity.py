@@ -142,7 +142,7 @@ class _Pieces:
     ``v1[k]``; a jump is a segment of zero length.
     """
 
-    __slots__ = ("x", "v0", "v1", "dx", "slope", "cum", "cum1", "nseg", "source", "scale")
+    __slots__ = ("x", "v0", "v1", "dx", "slope", "cum", "cum1", "nseg", "source", "scale", "amax")
 
     def __init__(self, delta_r: DeltaRFunction):
         x, left, right = delta_r.breakpoints()
@@ -166,6 +166,7 @@ class _Pieces:
         self.nseg = x.size - 1
         self.source = delta_r.source
         self.scale = vmax * float(x[-1] - x[0])
+        self.amax = None  # _max_amplitude, once computed
 
     def seg_right(self, y):
         """Segment with ``x[k] <= y < x[k+1]`` (the one starting at a breakpoint)."""
@@ -187,7 +188,20 @@ class _Pieces:
         return self.v0[k] + self.slope[k] * (y - self.x[k])
 
 
+#: The last Δr function's pieces: a fleet row asks for the supported range, the conicity
+#: function and its derived values of the same (immutable) Δr one after another.
+_LAST_PIECES: list = [None, None]
+
+
 def _as_pieces(delta_r) -> _Pieces:
+    if _LAST_PIECES[0] is delta_r:
+        return _LAST_PIECES[1]
+    p = _checked_pieces(delta_r)
+    _LAST_PIECES[:] = [delta_r, p]
+    return p
+
+
+def _checked_pieces(delta_r) -> _Pieces:
     if not isinstance(delta_r, DeltaRFunction):
         raise ConicityError(
             f"delta_r must be a wrprofile.deltar.DeltaRFunction, got {type(delta_r).__name__}; "
@@ -313,17 +327,35 @@ def _warn_unsupported(p: _Pieces, a: np.ndarray, supported: np.ndarray, what: st
 
 
 def _max_amplitude(p: _Pieces) -> float:
-    """Largest amplitude whose turning points lie inside the table [mm]."""
-    x0, xn = float(p.x[0]), float(p.x[-1])
-    s_end = float(p.cum[-1])
+    """Largest amplitude whose turning points lie inside the table [mm] (computed once per pieces)."""
+    if p.amax is None:
+        p.amax = _max_amplitude_bisection(p)
+    return p.amax
+
+
+def _max_amplitude_bisection(p: _Pieces) -> float:
+    # the bisection on S runs on Python floats (the arithmetic of _Pieces.S, element by
+    # element): the same result as the array form, without an array call per step
+    import bisect
+
+    xs, cum, v0, slope = p.x.tolist(), p.cum.tolist(), p.v0.tolist(), p.slope.tolist()
+    last = p.nseg - 1
+
+    def S(y: float) -> float:
+        k = min(max(bisect.bisect_right(xs, y) - 1, 0), last)
+        h = y - xs[k]
+        return cum[k] + h * (v0[k] + 0.5 * slope[k] * h)
+
+    x0, xn = xs[0], xs[-1]
+    s_end = cum[-1]
     m = int(np.argmin(p.cum))
-    xm = float(p.x[m])
+    xm = xs[m]
     if s_end >= 0.0:
         # the left end limits: y- = x0, y+ where S returns to S(x0) = 0 on the right
         lo, hi = xm, xn
         for _ in range(_BISECTION_STEPS):
             c = 0.5 * (lo + hi)
-            if p.S(np.array([c]))[0] < 0.0:
+            if S(c) < 0.0:
                 lo = c
             else:
                 hi = c
@@ -331,7 +363,7 @@ def _max_amplitude(p: _Pieces) -> float:
     lo, hi = x0, xm
     for _ in range(_BISECTION_STEPS):
         c = 0.5 * (lo + hi)
-        if p.S(np.array([c]))[0] > s_end:
+        if S(c) > s_end:
             lo = c
         else:
             hi = c
@@ -848,10 +880,20 @@ def nonlinearity_parameters(
     return _nonlinearity(_as_pieces(delta_r), opt)
 
 
-def _nonlinearity(p: _Pieces, opt: _Options) -> dict[str, float]:
+def _nonlinearity_amplitudes() -> np.ndarray:
     a0, a1 = NONLINEARITY_AMPLITUDES
-    amps = np.round(np.arange(a0, a1 + 0.5 * NONLINEARITY_STEP, NONLINEARITY_STEP), 10)
+    return np.round(np.arange(a0, a1 + 0.5 * NONLINEARITY_STEP, NONLINEARITY_STEP), 10)
+
+
+def _nonlinearity(p: _Pieces, opt: _Options) -> dict[str, float]:
+    amps = _nonlinearity_amplitudes()
     tg, _, _, _ = _evaluate(p, amps, opt)
+    return _nonlinearity_values(amps, tg)
+
+
+def _nonlinearity_values(amps: np.ndarray, tg: np.ndarray) -> dict[str, float]:
+    """The two candidate nonlinearity parameters from tan γe at :func:`_nonlinearity_amplitudes`."""
+    a0, a1 = NONLINEARITY_AMPLITUDES
     two = float((tg[-1] - tg[0]) / (a1 - a0))
     reg = float(np.polyfit(amps, tg, 1)[0]) if np.all(np.isfinite(tg)) else float("nan")
     return {"two-point": two, "regression": reg}
@@ -1019,14 +1061,12 @@ def conicity_function(
     if method in _UNCONFIRMED_METHODS:
         warnings.warn(_UNCONFIRMED_METHODS[method], UnconfirmedMethodWarning, stacklevel=2)
         unconfirmed.append(_UNCONFIRMED_METHODS[method])
-    tg, c, ok, invalid = _evaluate(p, a, opt)
-    _warn_unsupported(p, a, ok, f"equivalent conicity ({method})")
-    _warn_invalid(p, a, invalid)
+    ref_error = None
     if reference_amplitude_mm is not None:
         ref = float(_amplitudes(reference_amplitude_mm).ravel()[0])
         amax = _max_amplitude(p)
         if ref > amax:  # the value would be NaN: a given reference amplitude must be one the table supports
-            raise ConicityError(
+            ref_error = ConicityError(
                 f"reference amplitude {ref:g} mm is larger than the largest amplitude the Δr table supports "
                 f"({amax:.4g} mm); EN 15302 reference amplitudes are 2-3 mm (from TG - SR): give a smaller value, "
                 "or widen the lateral shifts of the Δr table"
@@ -1039,9 +1079,19 @@ def conicity_function(
     else:
         ref = 3.0
         basis = "TG - SR unknown: 3 mm assumed (the rule's value for TG - SR >= 7 mm)"
-    tref, _, ok_ref, _ = _evaluate(p, np.array([ref]), opt)
+    # one evaluation for the amplitudes, the reference amplitude and the nonlinearity's
+    # amplitudes (each amplitude is solved on its own, so the values are those of three calls)
+    amps_nl = _nonlinearity_amplitudes()
+    tg_all, c_all, ok_all, invalid_all = _evaluate(p, np.concatenate((a, [ref], amps_nl)), opt)
+    n = a.size
+    tg, c, ok, invalid = tg_all[:n], c_all[:n], ok_all[:n], invalid_all[:n]
+    _warn_unsupported(p, a, ok, f"equivalent conicity ({method})")
+    _warn_invalid(p, a, invalid)
+    if ref_error is not None:
+        raise ref_error
+    tref, ok_ref = tg_all[n:n + 1], ok_all[n:n + 1]
     _warn_unsupported(p, np.array([ref]), ok_ref, "equivalent conicity at the reference amplitude")
-    nl = _nonlinearity(p, opt)
+    nl = _nonlinearity_values(amps_nl, tg_all[n + 1:])
     unconfirmed.append(
         "nonlinearity parameter: definition unconfirmed (EN 15302:2021 9.3); both candidates given: "
         "'two-point' (tan ge(4) - tan ge(2))/2 mm and 'regression' slope over 2.0..4.0 mm"
