@@ -935,9 +935,14 @@ def _shifted(profile: Profile, dy: float, dz: float, step: str) -> Profile:
     if abs(dy) < ALIGN_TOL and abs(dz) < ALIGN_TOL:
         return replace(profile, provenance=profile.provenance.with_step(
             f"{step} (below {ALIGN_TOL:g} mm: already in place, not moved)"))
-    out = replace(profile, y=profile.y + dy, z=profile.z + dz, provenance=profile.provenance.with_step(step))
+    if math.isfinite(dy) and math.isfinite(dz):  # valid points translated: valid, no second check
+        out = profile._copy(y=profile.y + dy, z=profile.z + dz, provenance=profile.provenance.with_step(step))
+    else:
+        out = replace(profile, y=profile.y + dy, z=profile.z + dz, provenance=profile.provenance.with_step(step))
     cache = profile.__dict__
     try:
+        if "noise_mm" in cache:  # the noise of the points does not move with them
+            out.__dict__["noise_mm"] = cache["noise_mm"]
         if "arc_length" in cache:
             out.__dict__["arc_length"] = cache["arc_length"]
         if "_splines" in cache:

@@ -218,9 +218,23 @@ class Profile(Display):
         # same points, same curve: no second validation of the points (2-3 ms for a measured
         # profile, twice per fleet pair), and the (possibly expensive) spline fit and every
         # cached property are shared - none depends on the side
-        other = copy.copy(self)
-        object.__setattr__(other, "side", side)
-        return other
+        return self._copy(side=side)
+
+    def _copy(self, **changes) -> "Profile":
+        """A copy with ``changes`` that skips the validation of the points (internal).
+
+        For points valid by construction only: the same points (other side, provenance or
+        name), or the same points translated by a finite offset (every check of
+        :func:`_validate_points` is invariant under a translation).  The cached properties
+        are shared when the points are unchanged and dropped otherwise.
+        """
+        out = copy.copy(self)
+        if "y" in changes or "z" in changes:
+            for key in _CACHED_PROPERTIES:
+                out.__dict__.pop(key, None)
+        for key, value in changes.items():
+            object.__setattr__(out, key, _frozen(value) if key in ("y", "z") else value)
+        return out
 
     def with_points(self, y, z, *steps: str, name: str | None = None) -> "Profile":
         """A new profile with other points and ``steps`` added to the provenance."""
@@ -521,6 +535,9 @@ def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int =
     a, b, _ = np.moveaxis(np.linalg.solve(A, r[..., None])[..., 0], -1, 0)
     return 2.0 * a / (1.0 + b * b) ** 1.5
 
+
+#: Names of the cached properties of a Profile (all depend on the points only).
+_CACHED_PROPERTIES = tuple(k for k, v in vars(Profile).items() if isinstance(v, cached_property))
 
 _FIT_CACHE: dict = {}
 _FIT_CACHE_SIZE = 64

@@ -287,11 +287,7 @@ def _with_smoothing_step(profile: Profile) -> Profile:
 
     The fit is shared with the new object (same points), so this costs no refit.
     """
-    out = replace(profile, provenance=profile.provenance.with_step(f"curve: {profile.smoothing_description}"))
-    for key in ("arc_length", "_splines", "_graph", "_pp", "noise_mm"):
-        if key in profile.__dict__:
-            out.__dict__[key] = profile.__dict__[key]
-    return out
+    return profile._copy(provenance=profile.provenance.with_step(f"curve: {profile.smoothing_description}"))
 
 
 def _pick_part(raws: list[RawProfile], *, side: str | None, part: int | None, path: Path) -> tuple[RawProfile, str | None]:
