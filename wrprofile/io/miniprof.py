@@ -68,7 +68,8 @@ def looks_like_miniprof(text: str) -> str | None:
     head = [ln.strip() for ln in lines[:3]]
     if any(h.startswith(("MINIPROF", "#MINIWHEELPROF", '"MINIPROF')) for h in head):
         return "old"
-    if any(h.startswith("[FileInfo]") for h in head) or any(ln.startswith("[Profile") for ln in lines[:50]):
+    if any(h.startswith("[FileInfo]") for h in head) or (
+            "[Profile" in text[:65536] and any(ln.startswith("[Profile") for ln in lines[:50])):
         return "mpt"
     keys = set()
     for ln in lines[:200]:
@@ -77,8 +78,8 @@ def looks_like_miniprof(text: str) -> str | None:
         k, sep, _ = ln.strip().lstrip('"').partition("=")
         if sep:
             keys.add(k.strip().lower())
-    if len(keys & _KNOWN_KEYS) >= 2:
-        return "keyword"
+            if len(keys & _KNOWN_KEYS) >= 2:  # decided: the rest of the head is not needed
+                return "keyword"
     return None
 
 
