@@ -256,3 +256,58 @@ def test_corrupt_files_are_error_rows_on_every_rail_exit_0_unless_strict(synth, 
     assert len(df) == 8 and (df.status == "error").sum() == 4
     assert set(df[df.status == "error"].file.map(lambda f: Path(f).name)) == {"corrupt1.whl", "corrupt2.whl"}
     assert main(["fleet", str(d / "corrupt1.whl"), *FAST_ARGS, "--strict"]) == 1
+
+
+def test_fleet_csv_is_plain_with_its_setup_in_a_sidecar(synth, tmp_path):
+    out = tmp_path / "f.csv"
+    fleet_table(synth[:2], ["60E1", "54E1"], options=FAST, output=out)
+    bare = pd.read_csv(out)  # no comment lines, no quoting tricks: a bare read gives the table
+    assert list(bare.columns) == list(COLUMNS) and len(bare) == 4
+    assert bare.tan_gamma_e_reference.dtype == float and (bare.status == "ok").all()
+    assert not bare.jump_y_mm.str.startswith("'").any()  # a list of numbers holds no formula: not escaped
+    meta = json.loads((tmp_path / "f.csv.json").read_text())
+    assert meta["wrprofile_version"] and meta["rails"] == ["60E1", "54E1"]
+    assert meta["options"]["shifts_mm"] == {"start": -6.0, "stop": 6.0, "step": 0.5}
+    assert meta["run"] == meta["run"] | {"pairs": 4, "errors": 0, "complete": True}
+    assert read_table(out).attrs["options"] == meta["options"]
+    pq = tmp_path / "f.parquet"
+    fleet_table(synth[:2], ["60E1"], options=FAST, output=pq)
+    from wrprofile.tables import read_metadata
+
+    assert read_metadata(pq)["options"] == meta["options"] and read_metadata(pq)["run"]["pairs"] == 2
+    assert not (tmp_path / "f.parquet.partial.csv").exists() and not (tmp_path / "f.parquet.partial.csv.json").exists()
+
+
+def test_resume_with_other_options_is_refused(synth, tmp_path):
+    out = tmp_path / "f.csv"
+    fleet_table(synth[:2], ["60E1"], options=FAST, output=out)
+    with pytest.raises(batch.SetupError, match="other options.*shifts_mm"):
+        fleet_table(synth[:3], ["60E1"], options=FleetOptions(shifts=(-5.0, 5.0, 0.5), smoothing=0), output=out,
+                    resume=True)
+    df = fleet_table(synth[:3], ["60E1"], options=FAST, output=out, resume=True)
+    assert len(df) == 3 and json.loads((tmp_path / "f.csv.json").read_text())["run"]["resumed"] == 2
+
+
+@pytest.mark.slow
+def test_acceptance_generated_gauge_noise_wheels_and_two_corrupt_files_on_two_rails(tmp_path, capsys):
+    # the issue's acceptance run, smaller: N generated MiniProf wheels with gauge noise 0.01 mm in both
+    # coordinates (automatic smoothing, as measured data) plus two corrupt files on 60E1 and 54E1 at 1:40;
+    # benchmarks/bench_fleet.py --acceptance runs the full 300 with the default 201 shifts
+    n = 12
+    d = tmp_path / "w"
+    write_fleet(d, wear_family(n, hollow=(0.0, 1.5), noise_y=0.01, noise_z=0.01, n_points=800, seed=12))
+    (d / "corrupt1.whl").write_bytes(b"\x00\x01\x02 binary junk")
+    (d / "corrupt2.whl").write_text("FileName=x\nXYPoints=3\n\n 1.0 2.0\n 1.5\n")
+    out = tmp_path / "f.csv"
+    args = ["fleet", str(d), "--rails", "60E1", "54E1", "--inclination", "1:40", "--y=-6:6:0.5", "--no-progress",
+            "-o", str(out), "--jobs", "2"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    total = 2 * (n + 2)
+    assert f"{total} pair(s): {total - 4} ok, 4 error(s)" in text
+    df = pd.read_csv(out)
+    assert len(df) == total and (df.status == "error").sum() == 4
+    assert set(df[df.status == "error"].file.map(lambda f: Path(f).name)) == {"corrupt1.whl", "corrupt2.whl"}
+    ok = df[df.status == "ok"]
+    assert ok.noise_mm.between(0.005, 0.02).all() and ok.smoothing.str.contains("noise level").all()
+    assert main(args[:-4] + ["--strict", "--jobs", "2"]) == 1

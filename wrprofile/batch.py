@@ -34,6 +34,7 @@ import csv
 import io
 import math
 import os
+import re
 import sys
 import time
 from dataclasses import dataclass, field
@@ -46,7 +47,7 @@ from wrprofile.errors import SetupError, WrProfileError
 __all__ = ["FleetOptions", "Pair", "Task", "analyse_wheel", "analyse_task", "analyse_fleet", "fleet_table",
            "run_fleet", "expand_paths", "iter_pairs", "read_pairs", "write_rows", "TableSink", "COLUMNS",
            "FleetSummary", "FleetInterrupted", "escape_cell", "parse_setup_text", "check_output", "read_table",
-           "format_rows", "arrow_schema", "install_signal_handlers", "iter_tasks"]
+           "format_rows", "arrow_schema", "install_signal_handlers", "iter_tasks", "fleet_metadata"]
 
 #: Columns of a fleet table, in order (units in the names).
 COLUMNS = (
@@ -114,6 +115,23 @@ class FleetOptions:
     limits: object = None
     conicity_limit: float | None = None
     rail_position: str = "auto"
+
+    def describe(self) -> dict:
+        """The options as plain values (the fleet table's metadata; ``--resume`` compares them)."""
+        from dataclasses import asdict
+
+        lim = self.limits
+        return {
+            "rail": _ident(self.rail),
+            "setup": {k: (v if isinstance(v, (bool, int, float)) or v is None else str(v))
+                      for k, v in sorted(dict(self.setup).items())},
+            "shifts_mm": {"start": self.shifts[0], "stop": self.shifts[1], "step": self.shifts[2]},
+            "roll": bool(self.roll),
+            "smoothing": "auto (noise level)" if self.smoothing is None else self.smoothing,
+            "rail_position": self.rail_position,
+            "limits": None if lim is None else {"name": lim.name, "limits": [asdict(x) for x in lim.limits]},
+            "conicity_limit": self.conicity_limit,
+        }
 
     def __post_init__(self):
         if self.conicity_limit is not None and not (
@@ -543,13 +561,47 @@ def analyse_wheel(path, options: FleetOptions = FleetOptions()) -> dict:
 
 
 # ============================================================================ output
+def fleet_metadata(options: FleetOptions = FleetOptions(), *, rails=None, pairing: str = "product",
+                   pairs_file=None, command: str = "wrprofile fleet") -> dict:
+    """What a fleet table is: the options, the rails, the pairing, the methods and the columns (its sidecar
+    ``OUT.csv.json``, or the Parquet file's metadata)."""
+    return {
+        "table": "fleet: one row per wheel/rail pair",
+        "command": command,
+        "options": options.describe(),
+        "rails": [_ident(r) for r in (rails if rails is not None else [options.rail])],
+        "pairing": pairing if pairs_file is None else f"file {pairs_file}",
+        "methods": {
+            "wheel measures": "Sh, Sd, qR and flank angle as EN 15313 defines them, on the smooth curve",
+            "equivalent conicity": "EN 15302 reference method (closed-form wavelength integral) at 1-4 mm and at "
+                                   "the EN 14363 reference amplitude from TG - SR",
+            "smoothing": "measured profiles: smoothing spline at the estimated noise level (docs/measured.md)",
+            "limits": "EN 15313:2016 6.2 values unconfirmed (docs/fleet.md)" if options.limits is not None else None,
+        },
+        "key_columns": list(KEY_COLUMNS),
+        "columns": list(COLUMNS),
+        "text_cells": "a text cell starting with = + - @ (or tab/CR) has a leading ' against spreadsheet formulas "
+                      "(OWASP CSV injection rule); wrprofile.batch.read_table removes it",
+    }
+
+
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+#: A list of plain numbers separated by single blanks (``jump_y_mm``: "-0.4078 0.4078"): no formula.
+_NUMBER_LIST = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?: [-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)*")
 
 
 def escape_cell(text: str) -> str:
     """A text cell made safe for spreadsheets: one starting with ``= + - @`` (or tab/CR) gets a leading ``'``
-    (OWASP "CSV injection" rule), so a file named ``=HYPERLINK(...).whl`` is shown, not run."""
-    return "'" + text if text and text.startswith(_FORMULA_START) else text
+    (OWASP "CSV injection" rule), so a file named ``=HYPERLINK(...).whl`` is shown, not run.
+
+    A list of plain numbers (``-0.4078 0.4078``, the jump positions) holds nothing to run and is
+    left as it is, so ``pandas.read_csv`` reads it unchanged.
+    """
+    if text and text.startswith(_FORMULA_START) and not _NUMBER_LIST.fullmatch(text):
+        return "'" + text
+    return text
 
 
 def _unescape_cell(text: str) -> str:
@@ -653,12 +705,22 @@ class TableSink:
         Keep the finished rows of an earlier run (:meth:`done_keys` yields them).
     chunk_rows, chunk_seconds
         Commit after this many rows or seconds, whichever comes first.
+    metadata : dict, optional
+        What the table is (:func:`fleet_metadata`): written to the sidecar ``PATH.json`` of
+        the CSV journal at the start (so an interrupted table has it) and at the end with the
+        run's counts; Parquet keeps it in the file's metadata (``wrprofile.tables``).  On
+        resume, a sidecar with other ``options`` is refused (the rows would not match).
     """
 
-    def __init__(self, path, *, resume: bool = False, chunk_rows: int = 200, chunk_seconds: float = 2.0):
+    def __init__(self, path, *, resume: bool = False, chunk_rows: int = 200, chunk_seconds: float = 2.0,
+                 metadata: dict | None = None):
+        from wrprofile.tables import sidecar_path
+
         self.path = Path(path)
         self.fmt = check_output(self.path)
         self.journal = _journal_path(self.path)
+        self.sidecar = sidecar_path(self.journal)
+        self.metadata = dict(metadata or {})
         self.chunk_rows, self.chunk_seconds = chunk_rows, chunk_seconds
         self._buf: list[str] = []
         self._n_buf = 0
@@ -668,12 +730,41 @@ class TableSink:
         if resume and self.journal.exists():
             if not self.journal.is_file():
                 raise SetupError(f"{self.journal}: not a regular file")
+            self._check_same_options()
         else:
             from wrprofile._atomic import atomic_write_text
 
             atomic_write_text(self.journal, format_rows([], header=True))  # also the writability check
+        self._write_metadata({"complete": False})
         self._fd = os.open(self.journal, os.O_WRONLY | os.O_APPEND)
         self._size = os.fstat(self._fd).st_size
+
+    def _check_same_options(self) -> None:
+        import json
+
+        from wrprofile.tables import _json_safe, read_metadata
+
+        try:
+            old = read_metadata(self.journal).get("options")
+        except (OSError, ValueError):
+            return  # no readable sidecar: the keys are still checked row by row
+        new = self.metadata.get("options")
+        if old is None or new is None:
+            return
+        new = json.loads(json.dumps(_json_safe(new)))
+        if old != new:
+            diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+            raise SetupError(f"{self.journal}: --resume: the table was made with other options "
+                             f"({', '.join(diff)} differ, see {self.sidecar}); give the same options, or drop "
+                             "--resume to start again")
+
+    def _full_metadata(self, run: dict) -> dict:
+        return self.metadata | {"run": run}
+
+    def _write_metadata(self, run: dict) -> None:
+        from wrprofile.tables import write_sidecar
+
+        write_sidecar(self.journal, self._full_metadata(run))
 
     def _journal_from_parquet(self) -> None:
         import pyarrow.parquet as pq
@@ -723,17 +814,22 @@ class TableSink:
         self._size += len(data)
         self._buf, self._n_buf = [], 0
 
-    def close(self, *, complete: bool) -> Path:
-        """Commit; for Parquet write the table from the journal (atomically) and, when ``complete``,
-        remove the journal.  Returns the table's path."""
+    def close(self, *, complete: bool, run: dict | None = None) -> Path:
+        """Commit; write the metadata with ``run`` (the counts of the run) and ``complete``; for
+        Parquet write the table from the journal (atomically, the metadata inside) and, when
+        ``complete``, remove the journal and its sidecar.  Returns the table's path."""
         try:
             self.commit()
         finally:
             os.close(self._fd)
+        run = dict(run or {}) | {"complete": bool(complete)}
         if self.fmt == "parquet":
-            _journal_to_parquet(self.journal, self.path)
+            _journal_to_parquet(self.journal, self.path, self._full_metadata(run))
             if complete:
                 self.journal.unlink()
+                self.sidecar.unlink(missing_ok=True)
+                return self.path
+        self._write_metadata(run)
         return self.path
 
 
@@ -753,27 +849,33 @@ def arrow_schema():
     return pa.schema([(c, t(c)) for c in COLUMNS])
 
 
-def _journal_to_parquet(journal: Path, target: Path) -> None:
-    """Stream the CSV journal into a Parquet file beside ``target``, then replace it (atomic)."""
+def _journal_to_parquet(journal: Path, target: Path, metadata: dict | None = None) -> None:
+    """Stream the CSV journal into a Parquet file beside ``target``, then replace it (atomic); ``metadata``
+    goes into the schema metadata (key ``wrprofile``, as :func:`wrprofile.tables.write_table`)."""
+    import json
     import tempfile
 
     import pyarrow.csv as pcsv
     import pyarrow.parquet as pq
 
+    from wrprofile.tables import PARQUET_METADATA_KEY, _with_version
+
     schema = arrow_schema()
+    meta_schema = schema.with_metadata(
+        {PARQUET_METADATA_KEY: json.dumps(_with_version(metadata), allow_nan=False).encode("utf-8")})
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent if str(target.parent)
                                else ".")
     os.close(fd)
     try:
         reader = pcsv.open_csv(journal, convert_options=pcsv.ConvertOptions(
             column_types=schema, strings_can_be_null=True, true_values=["True"], false_values=["False"]))
-        with pq.ParquetWriter(tmp, schema) as w:
+        with pq.ParquetWriter(tmp, meta_schema) as w:
             for batch in reader:
                 cols = [_unescape_array(batch.column(i)) if schema.field(i).name in TEXT_COLUMNS else batch.column(i)
                         for i in range(batch.num_columns)]
                 import pyarrow as pa
 
-                w.write_batch(pa.record_batch(cols, schema=schema))
+                w.write_batch(pa.record_batch(cols, schema=meta_schema))
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
@@ -1067,7 +1169,11 @@ def run_fleet(pairs, options: FleetOptions = FleetOptions(), *, jobs: int | None
     finally:
         summary.seconds = time.perf_counter() - t0
         if sink is not None:
-            sink.close(complete=not summary.interrupted)
+            sink.close(complete=not summary.interrupted,
+                       run={"pairs": summary.done, "errors": summary.failed, "resumed": summary.resumed,
+                            "flagged": summary.flagged, "over_limit": summary.over_limit,
+                            "engine": f"dask ({scheduler})" if scheduler else f"local processes ({jobs})",
+                            "seconds": round(summary.seconds, 3)})
     return summary
 
 
@@ -1140,7 +1246,10 @@ def fleet_table(wheels=None, rails=None, *, pairing: str = "product", pairs_file
     import pandas as pd
 
     rows: list = []
-    sink = TableSink(output, resume=resume) if output is not None else None
+    rails = None if rails is None else list(rails)
+    sink = TableSink(output, resume=resume, metadata=fleet_metadata(
+        options, rails=None if rails is None else list(rails), pairing=pairing, pairs_file=pairs_file,
+        command="wrprofile.batch.fleet_table")) if output is not None else None
     run_fleet(_as_pairs(wheels, rails, pairing, pairs_file, options), options, jobs=jobs, scheduler=scheduler,
               sink=sink, on_rows=rows.extend, progress=progress)
     df = pd.DataFrame(rows, columns=list(COLUMNS))
@@ -1153,9 +1262,13 @@ def read_table(path):
     """A fleet table (CSV or Parquet) as a DataFrame with the column types of :func:`arrow_schema`."""
     import pandas as pd
 
+    from wrprofile.tables import read_metadata
+
     p = Path(path)
     if p.suffix.lower() in (".parquet", ".pq"):
-        return pd.read_parquet(p)
+        df = pd.read_parquet(p)
+        df.attrs = read_metadata(p)
+        return df
     import pyarrow.csv as pcsv
 
     t = pcsv.read_csv(p, convert_options=pcsv.ConvertOptions(column_types=arrow_schema(), strings_can_be_null=True,
@@ -1163,7 +1276,9 @@ def read_table(path):
     for c in TEXT_COLUMNS:
         i = t.schema.get_field_index(c)
         t = t.set_column(i, c, _unescape_array(t.column(c)))
-    return t.to_pandas()
+    df = t.to_pandas()
+    df.attrs = read_metadata(p)
+    return df
 
 
 # ============================================================================ signals

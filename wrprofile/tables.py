@@ -27,6 +27,7 @@ __all__ = [
     "PARQUET_METADATA_KEY",
     "TABLE_FORMATS",
     "sidecar_path",
+    "write_sidecar",
     "table_format",
     "frame",
     "csv_text",
@@ -47,6 +48,34 @@ def sidecar_path(path) -> Path:
     """The metadata sidecar of a CSV table: ``PATH.json`` (``out.csv`` -> ``out.csv.json``)."""
     p = Path(path)
     return p.with_name(p.name + SIDECAR_SUFFIX)
+
+
+def _sidecar_wanted(path) -> bool:
+    """False for a device or a named pipe (``-o /dev/null``): no ``/dev/null.json`` beside it."""
+    import os
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:  # a new file (or a dangling link: written where it points)
+        return True
+    return stat.S_ISREG(mode)
+
+
+def write_sidecar(path, metadata: dict | None) -> Path | None:
+    """Write the metadata sidecar ``PATH.json`` of the table (or profile) file ``path``.
+
+    The metadata is made JSON-safe (NaN -> null, numpy values -> Python) and gets
+    ``wrprofile_version``; the file is written atomically.  Nothing is written beside a
+    device or a named pipe (``/dev/null``); then None is returned.
+    """
+    from wrprofile._atomic import atomic_write_text
+
+    if not _sidecar_wanted(path):
+        return None
+    side = sidecar_path(path)
+    atomic_write_text(side, json.dumps(_with_version(metadata), indent=1, allow_nan=False) + "\n")
+    return side
 
 
 def table_format(path) -> str:

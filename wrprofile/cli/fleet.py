@@ -146,7 +146,10 @@ def run(args) -> int:
     _check_pairs_up_front(options, rails_checked)
     _warm_up()
 
-    sink = TableSink(args.output, resume=args.resume) if args.output else None
+    from wrprofile.batch import fleet_metadata
+
+    sink = TableSink(args.output, resume=args.resume, metadata=fleet_metadata(
+        options, rails=rails, pairing=mode, pairs_file=pairs_file)) if args.output else None
     show_bar = args.progress or (not args.no_progress and sys.stderr.isatty())
     bar = None
     if show_bar:
