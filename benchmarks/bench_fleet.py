@@ -1,6 +1,7 @@
 """Benchmark of fleet runs (issue 12): pairs per second end to end, the per-pair split, the fleet's own overheads.
 
 Run:  PYTHONPATH=. python benchmarks/bench_fleet.py [--wheels 300] [--repeat 3] [--memory 1000,10000] [--no-dask]
+          [--worker-profile N] [--acceptance]
 
 Everything runs on files the project makes itself (:mod:`wrprofile.synthetic`): S1002 wheels with hollow
 wear 0-1.5 mm, 800 points, gauge noise 0.01 mm in both coordinates, written as MiniProf, on 60E1 at
@@ -10,9 +11,11 @@ Reports (medians of ``--repeat`` runs; wall time beside the CPU time of the proc
 
 1. **End to end**: ``wrprofile fleet DIR -o OUT.csv --jobs N`` as a subprocess, start-up included, for
    N = 1 and 2 (the speed-up 1 -> 2) and ``--scheduler dask`` with 2 workers: pairs/s.
-2. **Per-pair split** (in process, ``time.thread_time`` under cProfile): reading, smoothing, alignment,
-   contact sweep, conicity function, measures - so the rate can be predicted after the contact and
-   smoothing work lands.
+2. **Per-pair split** (in process, median ``time.thread_time`` per pair of each stage, timed by plain
+   wrappers - cProfile inflates numpy-heavy code): parse, alignment (smoothing, validation), measures,
+   setup, contact sweep, Δr, TG - SR, conicity, limits, row assembly - and the projected rate with the
+   contact sweep at its measured time and at 20 ms.  ``--worker-profile N``: cProfile inside the
+   two local worker processes of a real run, merged.
 3. **Fleet overheads**: interpreter and import start-up (a one-file run), worker-pool start-up, IPC and
    scheduling per task (tasks that fail at once), and writing per row (``TableSink``).
 4. **Memory**: peak resident memory of the whole process tree (parent + workers, sampled from /proc)
@@ -96,38 +99,122 @@ def make_wheels(d: Path, n: int) -> list[Path]:
     return write_fleet(d, wear_family(n, hollow=(0.0, 1.5), noise_y=0.01, noise_z=0.01, n_points=800, seed=12))
 
 
-STEPS = {  # label -> (module file suffix, function name) whose cumulative time is the step
-    "parse file": ("io/readers.py", "read_raw"),
-    "smoothing (spline fit)": ("profile.py", "_fit_curve"),
-    "alignment and checks": ("io/readers.py", "build_profile"),
-    "wheel measures": ("measures.py", "wheel_measures"),
-    "rail head width": ("measures.py", "rail_measures"),
-    "contact sweep": ("contact.py", "contact_table"),
-    "conicity function": ("conicity.py", "conicity_function"),
-    "whole pair": ("batch.py", "analyse_task"),
-}
+#: Stages of a pair: (label, module, attribute).  Each is timed by a wrapper (thread time, outermost call
+#: only); the indented ones are parts of a stage above them.  Plain wrappers, not cProfile, whose per-call
+#: cost inflates numpy-heavy code several times.
+STAGES = [
+    ("parse file", "wrprofile.io.readers", "read_raw"),
+    ("convention, alignment, checks", "wrprofile.io.readers", "build_profile"),
+    ("  of which smoothing (spline fit)", "wrprofile.profile", "_fit_curve"),
+    ("  of which noise estimate", "wrprofile.profile", "normal_noise_level"),
+    ("  of which point validation", "wrprofile.profile", "Profile.__post_init__"),
+    ("wheel measures", "wrprofile.batch", "_wheel_measures"),
+    ("rail (per process) + head width", "wrprofile.batch", "_rail"),
+    ("setup (placement, fit check)", "wrprofile.assembly", "Setup.from_profiles"),
+    ("contact sweep", "wrprofile.contact", "contact_table"),
+    ("delta-r function", "wrprofile.contact", "ContactTable.delta_r_function"),
+    ("TG - SR", "wrprofile.assembly", "lateral_play"),
+    ("conicity range", "wrprofile.conicity", "max_supported_amplitude"),
+    ("conicity function", "wrprofile.conicity", "conicity_function"),
+    ("limits and flags", "wrprofile.limits", "plausibility_flags"),
+]
+TOP = [label for label, *_ in STAGES if not label.startswith(" ")]
+
+
+def _install_timers(acc: dict) -> list:
+    """Wrap the :data:`STAGES` functions with thread-time accumulators; returns the undo list."""
+    import importlib
+
+    undo = []
+    for label, mod, attr in STAGES:
+        obj = importlib.import_module(mod)
+        *owner, name = attr.split(".")
+        for part in owner:
+            obj = getattr(obj, part)
+        raw = obj.__dict__[name] if isinstance(obj, type) else getattr(obj, name)
+        fn = raw.__func__ if isinstance(raw, classmethod) else raw
+
+        def timed(*a, _fn=fn, _label=label, **k):
+            if acc.get(("depth", _label)):
+                return _fn(*a, **k)
+            acc[("depth", _label)] = 1
+            t = time.thread_time()
+            try:
+                return _fn(*a, **k)
+            finally:
+                acc[_label] = acc.get(_label, 0.0) + time.thread_time() - t
+                acc[("depth", _label)] = 0
+
+        setattr(obj, name, classmethod(timed) if isinstance(raw, classmethod) else timed)
+        undo.append((obj, name, raw))
+    return undo
 
 
 def per_pair_split(paths: list[Path]) -> dict:
-    """Median-free split: cumulative thread time per step over ``paths`` / number of pairs [s]."""
-    from wrprofile.batch import FleetOptions, Pair, Task, analyse_task
+    """Median thread time per pair of each stage [s], in process, over ``paths`` (the first warms up)."""
+    from wrprofile import batch
 
-    opts = FleetOptions()
-    analyse_task(Task(0, (Pair(str(paths[0]), "60E1"),)), opts)  # warm caches: the rail, imports
-    prof = cProfile.Profile(time.thread_time)
+    opts = batch.FleetOptions()
+    batch.analyse_task(batch.Task(0, (batch.Pair(str(paths[0]), "60E1"),)), opts)  # imports, the rail, its tables
+    acc: dict = {}
+    undo = _install_timers(acc)
+    per: dict = {label: [] for label, *_ in STAGES}
+    per["whole pair"] = []
+    try:
+        for i, p in enumerate(paths[1:], start=1):
+            acc.clear()
+            t = time.thread_time()
+            rows = batch.analyse_task(batch.Task(i, (batch.Pair(str(p), "60E1"),)), opts)
+            whole = time.thread_time() - t
+            if rows[0]["status"] != "ok":
+                raise SystemExit(f"{p}: {rows[0]['error']}")
+            for label, *_ in STAGES:
+                per[label].append(acc.get(label, 0.0))
+            per["whole pair"].append(whole)
+    finally:
+        for obj, name, raw in undo:
+            setattr(obj, name, raw)
+    n = len(per["whole pair"])
+    per["fleet row assembly (the rest)"] = [per["whole pair"][i] - sum(per[t][i] for t in TOP) for i in range(n)]
+    per["whole pair without contact sweep"] = [per["whole pair"][i] - per["contact sweep"][i] for i in range(n)]
+    return {k: statistics.median(v) for k, v in per.items()}
+
+
+_WORKER = {"original": None, "dir": None, "prof": None}
+
+
+def _profiled_task(task, options):
+    """analyse_task under cProfile in a worker (module level, so the pool can pickle it by name)."""
+    if _WORKER["prof"] is None:
+        _WORKER["prof"] = cProfile.Profile(time.thread_time)
+    prof = _WORKER["prof"]
     prof.enable()
-    for i, p in enumerate(paths[1:], start=1):
-        analyse_task(Task(i, (Pair(str(p), "60E1"),)), opts)
-    prof.disable()
-    st = pstats.Stats(prof)
-    n = len(paths) - 1
-    out = {}
-    for label, (suffix, fn) in STEPS.items():
-        tot = sum(v[3] for (file, _, name), v in st.stats.items() if file.endswith(suffix) and name == fn)
-        out[label] = tot / n
-    # build_profile includes the smoothing the alignment triggers: report alignment without it
-    out["alignment and checks"] -= min(out["alignment and checks"], out["smoothing (spline fit)"])
-    return out
+    try:
+        return _WORKER["original"](task, options)
+    finally:
+        prof.disable()
+        prof.dump_stats(str(_WORKER["dir"] / f"worker{os.getpid()}.prof"))
+
+
+def worker_profile(paths: list[Path], jobs: int = 2, top: int = 30) -> str:
+    """cProfile (thread time) inside the local worker processes of a real ``run_fleet``: the functions with
+    the largest cumulative time, from the merged worker profiles."""
+    import io
+
+    from wrprofile import batch
+
+    _WORKER.update(original=batch.analyse_task, dir=Path(tempfile.mkdtemp(prefix="wrprofile-prof-")), prof=None)
+    batch.analyse_task = _profiled_task  # the forked workers run batch.analyse_task: this one
+    try:
+        batch.run_fleet(batch.iter_pairs([str(p) for p in paths]), batch.FleetOptions(), jobs=jobs)
+    finally:
+        batch.analyse_task = _WORKER["original"]
+    files = sorted(_WORKER["dir"].glob("worker*.prof"))
+    if not files:
+        return "  (no worker profile: jobs must be >= 2)"
+    buf = io.StringIO()
+    pstats.Stats(*map(str, files), stream=buf).sort_stats("cumulative").print_stats(top)
+    return f"  {len(files)} worker(s), {len(paths)} pairs (times for all pairs, cProfile-inflated)\n" + buf.getvalue()
 
 
 def overheads(tmp: Path) -> dict:
@@ -174,6 +261,36 @@ def memory(tmp: Path, counts: list[int]) -> dict:
     return out
 
 
+#: Fixed start-up of a fleet command for the projection [s] (interpreter, imports, worker fork; measured by
+#: "start-up (one-file run, wall)" below on an idle machine).
+STARTUP_S = 1.5
+
+
+def acceptance(tmp: Path, n: int = 300) -> str:
+    """The issue's acceptance run: ``n`` noisy wheels + 2 corrupt files on 60E1 and 54E1 at 1:40, jobs 2."""
+    import pandas as pd
+
+    from wrprofile.synthetic import wear_family, write_fleet
+
+    d = tmp / "acceptance"
+    write_fleet(d, wear_family(n, hollow=(0.0, 1.5), noise_y=0.01, noise_z=0.01, n_points=800, seed=12))
+    (d / "corrupt1.whl").write_bytes(b"\x00\x01\x02 binary junk")
+    (d / "corrupt2.whl").write_text("FileName=x\nXYPoints=3\n\n 1.0 2.0\n 1.5\n")
+    out = tmp / "acceptance.csv"
+    cmd = [sys.executable, "-m", "wrprofile", "fleet", str(d), "--rails", "60E1", "54E1", "--inclination", "1:40",
+           "--jobs", "2", "--no-progress"]
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd + ["-o", str(out)], env=_env(), capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    df = pd.read_csv(out)
+    strict = subprocess.run(cmd[:-4] + ["--strict", "--no-progress", str(d / "corrupt1.whl"), str(d / "corrupt2.whl")],
+                            env=_env(), capture_output=True, text=True)
+    last = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr.strip()
+    return (f"  exit {r.returncode}, {len(df)} rows, {int((df.status == 'error').sum())} errors "
+            f"({', '.join(sorted(set(Path(f).name for f in df[df.status == 'error'].file)))}); wall {wall:.1f} s, "
+            f"{len(df) / wall:.1f} pairs/s\n  summary: {last}\n  --strict on the corrupt files: exit {strict.returncode}")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--wheels", type=int, default=300, help="generated wheels for the end-to-end runs (300)")
@@ -182,6 +299,10 @@ def main(argv=None) -> None:
     ap.add_argument("--memory", default="1000,10000", help="file counts for the memory check ('' to skip)")
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask engine")
     ap.add_argument("--skip-end-to-end", action="store_true", help="only the split, overheads and memory")
+    ap.add_argument("--worker-profile", type=int, default=0, metavar="N",
+                    help="also run N wheels on 2 local workers under cProfile and print the merged profile")
+    ap.add_argument("--acceptance", action="store_true",
+                    help="also the acceptance run: 300 noisy wheels + 2 corrupt files on 60E1 and 54E1 (604 rows)")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as td:
         tmp = Path(td)
@@ -189,10 +310,23 @@ def main(argv=None) -> None:
         print(f"# fleet benchmark: {a.wheels} generated MiniProf wheels (800 points, noise 0.01 mm y and z) on 60E1 "
               f"1:40, 201 shifts with roll; {os.cpu_count()} cores; medians of {a.repeat}")
         split = per_pair_split(wheels[:a.split + 1])
-        print("\n## per-pair split (thread time per pair, in process)")
+        print(f"\n## per-pair split (median thread time per pair, in process, {a.split} wheels)")
         for k, v in split.items():
-            print(f"  {k:28s} {v * 1000:9.1f} ms")
-        print(f"  => {1 / split['whole pair']:.2f} pairs/s per core from the analysis alone")
+            print(f"  {k:40s} {v * 1000:9.2f} ms")
+        rest = split["whole pair without contact sweep"]
+        print(f"  => {1 / split['whole pair']:.2f} pairs/s per core from the analysis alone; without the contact "
+              f"sweep {1 / rest:.1f} pairs/s per core")
+        for contact_ms in (split["contact sweep"] * 1000, 20.0):
+            t = rest + contact_ms / 1000
+            print(f"  projection, contact sweep {contact_ms:6.1f} ms: {2 / t:6.1f} pairs/s on 2 workers (analysis only), "
+                  f"{a.wheels / (STARTUP_S + a.wheels * t / 2):6.1f} pairs/s for {a.wheels} pairs with "
+                  f"{STARTUP_S:g} s start-up")
+        if a.worker_profile:
+            print(f"\n## cProfile in the workers (2 local workers, {a.worker_profile} wheels)")
+            print(worker_profile(wheels[1:a.worker_profile + 1]))
+        if a.acceptance:
+            print("\n## acceptance: 300 generated wheels (noise 0.01 mm y and z) + 2 corrupt files on 60E1 and 54E1")
+            print(acceptance(tmp))
         if not a.skip_end_to_end:
             src = tmp / "wheels"
             if len(wheels) > a.wheels:

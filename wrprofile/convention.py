@@ -94,6 +94,7 @@ from wrprofile.profile import (
     Profile,
     noise_reversals,
 )
+from wrprofile.profile import _DENSE_DS  # the spacing of Profile._dense
 
 __all__ = [
     "Y_DIRECTIONS",
@@ -879,6 +880,8 @@ class FlangeBack:
 
 
 def _dense(profile: Profile):
+    if _DS == _DENSE_DS:  # the profile's own dense samples (shared with its running-band graph)
+        return profile._dense
     total = profile.arc_length[-1]
     n = max(int(total / _DS) + 1, 2 * profile.n_points)
     s = np.linspace(0.0, total, n)
@@ -943,6 +946,9 @@ def _shifted(profile: Profile, dy: float, dz: float, step: str) -> Profile:
     try:
         if "noise_mm" in cache:  # the noise of the points does not move with them
             out.__dict__["noise_mm"] = cache["noise_mm"]
+        if "_graph" in cache:  # the dense running-band samples, moved with the curve (no second scan)
+            sg, yg, zg = cache["_graph"]
+            out.__dict__["_graph"] = (sg, yg + dy, zg + dz)
         if "arc_length" in cache:
             out.__dict__["arc_length"] = cache["arc_length"]
         if "_splines" in cache:

@@ -404,12 +404,19 @@ class Profile(Display):
 
     # ------------------------------------------------------------------ graph z(y)
     @cached_property
-    def _graph(self):
-        """Dense samples of the running band: (s, y, z) with y strictly increasing."""
+    def _dense(self):
+        """Dense samples ``(s, y, z)`` of the whole curve, every :data:`_DENSE_DS` of arc (the graph's and
+        the wheel alignment's, computed once)."""
         total = self.arc_length[-1]
         n = max(int(total / _DENSE_DS) + 1, 2 * self.n_points)
         s = np.linspace(0.0, total, n)
         y, z = self.curve(s)
+        return s, y, z
+
+    @cached_property
+    def _graph(self):
+        """Dense samples of the running band: (s, y, z) with y strictly increasing."""
+        s, y, z = self._dense
         run = longest_increasing_run(y)
         return s[run], y[run], z[run]
 
