@@ -515,9 +515,10 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
         k = int(np.argmin(np.abs(res.amplitude - a)))
         row[col] = _num(res.tan_gamma_e[k]) if abs(res.amplitude[k] - a) < 1e-9 else None
     fc = _num(table.flange_contact_y("right"))
-    before = None
-    if fc is not None and y[0] <= fc - 0.01:
-        before = _num(dr(fc - 0.01))
+    # Δr 0.01 mm before flange contact and at 3 mm, in one evaluation (NaN where not wanted)
+    probe = dr(np.array([fc - 0.01 if fc is not None and y[0] <= fc - 0.01 else np.nan,
+                         3.0 if y[0] <= 3.0 <= y[-1] else np.nan]))
+    before, at_3mm = _num(probe[0]), _num(probe[1])
     row.update(
         inclination=str(setup.inclination), roll="solved" if options.roll else "none",
         tg_minus_sr_mm=play, reference_amplitude_mm=res.reference_amplitude,
@@ -528,7 +529,7 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
         jump_y_mm=" ".join(f"{v:.4f}" for v in res.jump_y),
         flange_contact_y_mm=fc,
         max_contact_angle_deg=float(np.degrees(np.nanmax(table.contact_angle_right))),
-        delta_r_at_3mm_mm=_num(dr(3.0)) if y[0] <= 3.0 <= y[-1] else None,
+        delta_r_at_3mm_mm=at_3mm,
         delta_r_before_flange_mm=before,
     )
     values = {"Sh": row["flange_height_mm"], "Sd": row["flange_thickness_mm"], "qR": row["qr_mm"]}
