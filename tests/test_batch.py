@@ -270,6 +270,9 @@ def test_fleet_csv_is_plain_with_its_setup_in_a_sidecar(synth, tmp_path):
     assert meta["options"]["shifts_mm"] == {"start": -6.0, "stop": 6.0, "step": 0.5}
     assert meta["run"] == meta["run"] | {"pairs": 4, "errors": 0, "complete": True}
     assert read_table(out).attrs["options"] == meta["options"]
+    typed = pd.read_csv(out, dtype=meta["dtypes"])  # the sidecar's dtypes: rail names stay text
+    assert typed.rail.tolist() == ["60E1", "54E1"] * 2 and bare.rail.tolist() == [600.0, 540.0] * 2
+    assert typed.tan_gamma_e_reference.tolist() == read_table(out).tan_gamma_e_reference.tolist()
     pq = tmp_path / "f.parquet"
     fleet_table(synth[:2], ["60E1"], options=FAST, output=pq)
     from wrprofile.tables import read_metadata

@@ -581,6 +581,10 @@ def fleet_metadata(options: FleetOptions = FleetOptions(), *, rails=None, pairin
         },
         "key_columns": list(KEY_COLUMNS),
         "columns": list(COLUMNS),
+        # pandas dtypes: pd.read_csv(path, dtype=meta["dtypes"]) keeps names such as 60E1 as text (a bare
+        # read_csv takes "60E1" for 600.0)
+        "dtypes": {c: "Int64" if c in _INT_COLUMNS else "boolean" if c in _BOOL_COLUMNS else
+                   "float64" if c in _FLOAT_COLUMNS else "string" for c in COLUMNS},
         "text_cells": "a text cell starting with = + - @ (or tab/CR) has a leading ' against spreadsheet formulas "
                       "(OWASP CSV injection rule); wrprofile.batch.read_table removes it",
     }
