@@ -214,9 +214,11 @@ def build_profile(
         if step:
             steps.append(step)
     if repair:
+        n_raw = u0.size
         u0, v0, rsteps = repair_stitches(u0, v0, axes=raw.axes, label=label)
         steps += rsteps
-        check_raw_points(u0, v0, label)
+        if u0.size != n_raw:  # points were removed: check what is left (the same points passed above)
+            check_raw_points(u0, v0, label)
     factor, ustep = resolve_units(u0, v0, option=units, declared=raw.units, label=label)
     steps.append(ustep)
     u, v = u0 * factor, v0 * factor
