@@ -319,8 +319,8 @@ def main(argv=None) -> None:
         for contact_ms in (split["contact sweep"] * 1000, 20.0):
             t = rest + contact_ms / 1000
             print(f"  projection, contact sweep {contact_ms:6.1f} ms: {2 / t:6.1f} pairs/s on 2 workers (analysis only), "
-                  f"{a.wheels / (STARTUP_S + a.wheels * t / 2):6.1f} pairs/s for {a.wheels} pairs with "
-                  f"{STARTUP_S:g} s start-up")
+                  f"{300 / (STARTUP_S + 300 * t / 2):6.1f} pairs/s for the issue's 300 pairs with {STARTUP_S:g} s "
+                  "start-up")
         if a.worker_profile:
             print(f"\n## cProfile in the workers (2 local workers, {a.worker_profile} wheels)")
             print(worker_profile(wheels[1:a.worker_profile + 1]))
