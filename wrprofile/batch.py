@@ -47,7 +47,7 @@ from wrprofile.errors import SetupError, WrProfileError
 __all__ = ["FleetOptions", "Pair", "Task", "analyse_wheel", "analyse_task", "analyse_fleet", "fleet_table",
            "run_fleet", "expand_paths", "iter_pairs", "read_pairs", "write_rows", "TableSink", "COLUMNS",
            "FleetSummary", "FleetInterrupted", "escape_cell", "parse_setup_text", "check_output", "read_table",
-           "format_rows", "arrow_schema", "install_signal_handlers", "iter_tasks", "fleet_metadata"]
+           "format_rows", "arrow_schema", "install_signal_handlers", "iter_tasks", "fleet_metadata", "analyse_tasks"]
 
 #: Columns of a fleet table, in order (units in the names).
 COLUMNS = (
@@ -1023,6 +1023,17 @@ def _run_local(tasks, options: FleetOptions, workers: int, emit, log) -> None:
         _stop_pool(pool)
 
 
+#: Tasks per Dask future: the scheduler's cost per task (a round trip, of the order of a millisecond) is
+#: shared by several wheels; a batch that fails is run again one task per future, so a file that kills
+#: its worker costs only its own rows.
+DASK_BATCH = 4
+
+
+def analyse_tasks(tasks, options: FleetOptions = FleetOptions()) -> list[list[dict]]:
+    """:func:`analyse_task` for each of ``tasks`` (the unit of work of a Dask future)."""
+    return [analyse_task(task, options) for task in tasks]
+
+
 def _run_dask(tasks, options: FleetOptions, scheduler: str, workers: int, emit, log) -> None:
     """Run ``tasks`` on dask.distributed: a local cluster (``scheduler="dask"``) or a running one."""
     try:
@@ -1042,30 +1053,41 @@ def _run_dask(tasks, options: FleetOptions, scheduler: str, workers: int, emit, 
         except (OSError, TimeoutError) as exc:
             raise SetupError(f"cannot reach the Dask scheduler {scheduler}: {_one_line(exc)}") from None
     try:
+        import itertools
+
         n = max(1, len(client.scheduler_info().get("workers", {})) or workers)
         window = 2 * n
         it = iter(tasks)
         inflight: dict = {}
         ac = as_completed()
 
+        def submit(batch):
+            fut = client.submit(analyse_tasks, batch, options, pure=False)
+            inflight[fut.key] = batch
+            ac.add(fut)
+
         def fill():
             while len(inflight) < window:
-                task = next(it, None)
-                if task is None:
+                batch = tuple(itertools.islice(it, DASK_BATCH))
+                if not batch:
                     return
-                fut = client.submit(analyse_task, task, options, pure=False)
-                inflight[fut.key] = task
-                ac.add(fut)
+                submit(batch)
 
         fill()
         for fut in ac:
-            task = inflight.pop(fut.key)
+            batch = inflight.pop(fut.key)
             try:
-                rows = fut.result()
+                results = fut.result()
             except Exception as exc:  # noqa: BLE001 - KilledWorker and the like: the task's rows say so
-                rows = _dead_rows(task, f"the Dask task failed ({type(exc).__name__}: {_one_line(exc)})")
+                fut.release()
+                if len(batch) > 1:  # again one task per future: only the culprit's rows are lost
+                    for task in batch:
+                        submit((task,))
+                    continue
+                results = [_dead_rows(batch[0], f"the Dask task failed ({type(exc).__name__}: {_one_line(exc)})")]
             fut.release()
-            emit(task, rows)
+            for task, rows in zip(batch, results):
+                emit(task, rows)
             fill()
     finally:
         client.close()
