@@ -347,9 +347,27 @@ class Profile(Display):
         nu : int
             Derivative order (0, 1 or 2).
         """
-        sy, sz, _ = self._splines
         s = np.asarray(s, dtype=float)
-        return sy(s, nu), sz(s, nu)
+        both = self._pair
+        if both is None:
+            sy, sz, _ = self._splines
+            return sy(s, nu), sz(s, nu)
+        out = both(s, nu)  # both coordinates in one evaluation: the same numbers, half the cost
+        return out[..., 0].copy(), out[..., 1].copy()
+
+    @cached_property
+    def _pair(self):
+        """``y(s)`` and ``z(s)`` as one two-column spline (same knots, same arithmetic per column), or None."""
+        sy, sz, _ = self._splines
+        if type(sy) is BSpline and type(sz) is BSpline and sy.k == sz.k and np.array_equal(sy.t, sz.t) \
+                and sy.c.ndim == sz.c.ndim == 1 and sy.extrapolate == sz.extrapolate:
+            return BSpline(sy.t, np.column_stack((sy.c, sz.c)), sy.k, extrapolate=sy.extrapolate)
+        if isinstance(sy, CubicSpline) and isinstance(sz, CubicSpline) and np.array_equal(sy.x, sz.x) \
+                and sy.c.ndim == sz.c.ndim == 2 and sy.extrapolate == sz.extrapolate:
+            from scipy.interpolate import PPoly
+
+            return PPoly(np.stack((sy.c, sz.c), axis=-1), sy.x, extrapolate=sy.extrapolate)
+        return None
 
     @cached_property
     def _pp(self):
