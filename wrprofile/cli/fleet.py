@@ -97,9 +97,10 @@ def _options(args):
 
 def _check_pairs_up_front(options, rails) -> None:
     """Every option error before any work: the rails and the setup are built once here (exit 2)."""
-    from wrprofile.assembly import Setup
+    from wrprofile.assembly import Setup, lateral_play
     from wrprofile.batch import _rail
     from wrprofile.contact import shift_grid
+    from wrprofile.errors import WrProfileError
     from wrprofile.standards import standard_profile
 
     shift_grid(*options.shifts)
@@ -109,7 +110,11 @@ def _check_pairs_up_front(options, rails) -> None:
             rail = _rail(r, options.smoothing)
         except Exception as exc:
             raise SetupError(f"--rails {r}: {exc}") from None
-        Setup.from_profiles(wheel, rail, **options.setup)
+        setup = Setup.from_profiles(wheel, rail, **options.setup)
+        try:  # the rail's placement is cached here, before the workers fork: they inherit it
+            lateral_play(setup)
+        except WrProfileError:
+            pass  # a rail without a gauge point: each row says so ("TG - SR unknown")
 
 
 def run(args) -> int:
