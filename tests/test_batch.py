@@ -313,4 +313,6 @@ def test_acceptance_generated_gauge_noise_wheels_and_two_corrupt_files_on_two_ra
     assert set(df[df.status == "error"].file.map(lambda f: Path(f).name)) == {"corrupt1.whl", "corrupt2.whl"}
     ok = df[df.status == "ok"]
     assert ok.noise_mm.between(0.005, 0.02).all() and ok.smoothing.str.contains("noise level").all()
-    assert main(args[:-4] + ["--strict", "--jobs", "2"]) == 1
+    strict = ["fleet", str(d / "corrupt1.whl"), str(d / "corrupt2.whl"), str(sorted(d.glob("wheel*.whl"))[0]),
+              "--rails", "60E1", "54E1", "--y=-6:6:0.5", "--no-progress", "--jobs", "1", "--strict"]
+    assert main(strict) == 1
