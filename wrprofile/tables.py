@@ -27,7 +27,6 @@ __all__ = [
     "PARQUET_METADATA_KEY",
     "TABLE_FORMATS",
     "sidecar_path",
-    "write_sidecar",
     "table_format",
     "frame",
     "csv_text",
