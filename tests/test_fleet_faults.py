@@ -30,6 +30,15 @@ def wheels(tmp_path_factory):
     return d
 
 
+@pytest.fixture(scope="module")
+def many_wheels(tmp_path_factory):
+    # enough wheels that a run outlasts its first chunk commits (2 s) on a fast machine: the
+    # signal tests interrupt it half-way, so the size costs no time
+    d = tmp_path_factory.mktemp("faultfleet_many")
+    write_fleet(d, wear_family(80, hollow=(0.0, 1.2), noise_z=0.0, n_points=400, seed=5))
+    return d
+
+
 def _fleet(args, **kw):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.Popen([sys.executable, "-m", "wrprofile", "fleet", *args], cwd=kw.get("cwd"), env=env,
@@ -69,9 +78,9 @@ def _wait_rows(path: Path, n: int, proc, timeout: float = 120.0) -> None:
 
 
 @pytest.mark.slow
-def test_sigint_exits_130_within_2s_keeps_finished_rows(wheels, tmp_path):
+def test_sigint_exits_130_within_2s_keeps_finished_rows(many_wheels, tmp_path):
     out = tmp_path / "f.csv"
-    proc = _fleet([str(wheels), *FAST, "--jobs", "2", "-o", str(out)])
+    proc = _fleet([str(many_wheels), *FAST, "--jobs", "2", "-o", str(out)])
     _wait_rows(out, 1, proc)
     t0 = time.monotonic()
     proc.send_signal(signal.SIGINT)
@@ -81,14 +90,14 @@ def test_sigint_exits_130_within_2s_keeps_finished_rows(wheels, tmp_path):
     assert rc == 130 and dt < 2.0, (rc, dt, err)
     assert len(err) == 1 and "interrupted (SIGINT)" in err[0] and "--resume" in err[0]
     df = read_table(out)
-    assert 1 <= len(df) < 14 and (df.status == "ok").all() and list(df.columns) == list(COLUMNS)
+    assert 1 <= len(df) < 80 and (df.status == "ok").all() and list(df.columns) == list(COLUMNS)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
-def test_no_worker_outlives_the_parent(wheels, tmp_path, sig):
+def test_no_worker_outlives_the_parent(many_wheels, tmp_path, sig):
     out = tmp_path / "f.csv"
-    proc = _fleet([str(wheels), *FAST, "--jobs", "2", "-o", str(out)])
+    proc = _fleet([str(many_wheels), *FAST, "--jobs", "2", "-o", str(out)])
     _wait_rows(out, 1, proc)
     kids = _children(proc.pid)
     assert len(kids) >= 2  # the workers
