@@ -39,6 +39,7 @@ profile is also a graph ``z(y)``; ``z_at``, ``slope`` and ``curvature`` evaluate
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -214,12 +215,26 @@ class Profile(Display):
             raise ProfileError(f"side must be one of {SIDES}, got {side!r}")
         if side == self.side:
             return self
-        other = replace(self, side=side)
-        # same points, same curve: share the (possibly expensive) spline fit
-        for key in ("arc_length", "_splines", "_graph", "_pp", "noise_mm"):
-            if key in self.__dict__:
-                other.__dict__[key] = self.__dict__[key]
-        return other
+        # same points, same curve: no second validation of the points (2-3 ms for a measured
+        # profile, twice per fleet pair), and the (possibly expensive) spline fit and every
+        # cached property are shared - none depends on the side
+        return self._copy(side=side)
+
+    def _copy(self, **changes) -> "Profile":
+        """A copy with ``changes`` that skips the validation of the points (internal).
+
+        For points valid by construction only: the same points (other side, provenance or
+        name), or the same points translated by a finite offset (every check of
+        :func:`_validate_points` is invariant under a translation).  The cached properties
+        are shared when the points are unchanged and dropped otherwise.
+        """
+        out = copy.copy(self)
+        if "y" in changes or "z" in changes:
+            for key in _CACHED_PROPERTIES:
+                out.__dict__.pop(key, None)
+        for key, value in changes.items():
+            object.__setattr__(out, key, _frozen(value) if key in ("y", "z") else value)
+        return out
 
     def with_points(self, y, z, *steps: str, name: str | None = None) -> "Profile":
         """A new profile with other points and ``steps`` added to the provenance."""
@@ -353,9 +368,27 @@ class Profile(Display):
         nu : int
             Derivative order (0, 1 or 2).
         """
-        sy, sz, _ = self._splines
         s = np.asarray(s, dtype=float)
-        return sy(s, nu), sz(s, nu)
+        both = self._pair
+        if both is None:
+            sy, sz, _ = self._splines
+            return sy(s, nu), sz(s, nu)
+        out = both(s, nu)  # both coordinates in one evaluation: the same numbers, half the cost
+        return out[..., 0].copy(), out[..., 1].copy()
+
+    @cached_property
+    def _pair(self):
+        """``y(s)`` and ``z(s)`` as one two-column spline (same knots, same arithmetic per column), or None."""
+        sy, sz, _ = self._splines
+        if type(sy) is BSpline and type(sz) is BSpline and sy.k == sz.k and np.array_equal(sy.t, sz.t) \
+                and sy.c.ndim == sz.c.ndim == 1 and sy.extrapolate == sz.extrapolate:
+            return BSpline(sy.t, np.column_stack((sy.c, sz.c)), sy.k, extrapolate=sy.extrapolate)
+        if isinstance(sy, CubicSpline) and isinstance(sz, CubicSpline) and np.array_equal(sy.x, sz.x) \
+                and sy.c.ndim == sz.c.ndim == 2 and sy.extrapolate == sz.extrapolate:
+            from scipy.interpolate import PPoly
+
+            return PPoly(np.stack((sy.c, sz.c), axis=-1), sy.x, extrapolate=sy.extrapolate)
+        return None
 
     @cached_property
     def _pp(self):
@@ -410,12 +443,19 @@ class Profile(Display):
 
     # ------------------------------------------------------------------ graph z(y)
     @cached_property
-    def _graph(self):
-        """Dense samples of the running band: (s, y, z) with y strictly increasing."""
+    def _dense(self):
+        """Dense samples ``(s, y, z)`` of the whole curve, every :data:`_DENSE_DS` of arc (the graph's and
+        the wheel alignment's, computed once)."""
         total = self.arc_length[-1]
         n = max(int(total / _DENSE_DS) + 1, 2 * self.n_points)
         s = np.linspace(0.0, total, n)
         y, z = self.curve(s)
+        return s, y, z
+
+    @cached_property
+    def _graph(self):
+        """Dense samples of the running band: (s, y, z) with y strictly increasing."""
+        s, y, z = self._dense
         run = longest_increasing_run(y)
         return s[run], y[run], z[run]
 
@@ -541,6 +581,9 @@ def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int =
     a, b, _ = np.moveaxis(np.linalg.solve(A, r[..., None])[..., 0], -1, 0)
     return 2.0 * a / (1.0 + b * b) ** 1.5
 
+
+#: Names of the cached properties of a Profile (all depend on the points only).
+_CACHED_PROPERTIES = tuple(k for k, v in vars(Profile).items() if isinstance(v, cached_property))
 
 _FIT_CACHE: dict = {}
 _FIT_CACHE_SIZE = 64

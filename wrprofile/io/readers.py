@@ -214,9 +214,11 @@ def build_profile(
         if step:
             steps.append(step)
     if repair:
+        n_raw = u0.size
         u0, v0, rsteps = repair_stitches(u0, v0, axes=raw.axes, label=label)
         steps += rsteps
-        check_raw_points(u0, v0, label)
+        if u0.size != n_raw:  # points were removed: check what is left (the same points passed above)
+            check_raw_points(u0, v0, label)
     factor, ustep = resolve_units(u0, v0, option=units, declared=raw.units, label=label)
     steps.append(ustep)
     u, v = u0 * factor, v0 * factor
@@ -287,11 +289,7 @@ def _with_smoothing_step(profile: Profile) -> Profile:
 
     The fit is shared with the new object (same points), so this costs no refit.
     """
-    out = replace(profile, provenance=profile.provenance.with_step(f"curve: {profile.smoothing_description}"))
-    for key in ("arc_length", "_splines", "_graph", "_pp", "noise_mm"):
-        if key in profile.__dict__:
-            out.__dict__[key] = profile.__dict__[key]
-    return out
+    return profile._copy(provenance=profile.provenance.with_step(f"curve: {profile.smoothing_description}"))
 
 
 def _pick_part(raws: list[RawProfile], *, side: str | None, part: int | None, path: Path) -> tuple[RawProfile, str | None]:
