@@ -23,12 +23,13 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import argparse  # noqa: E402
-import statistics  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import timed  # noqa: E402
 
 from wrprofile import measures as M  # noqa: E402
 
@@ -100,18 +101,6 @@ def old_estimate(profile, references=M.CANT_REFERENCES, depth=M.CANT_FIT_DEPTH):
         if best is None or rms < best[2]:
             best = (name, float(theta), rms)
     return best
-
-
-def timed(fn, repeat: int) -> tuple[float, float]:
-    """Median thread CPU and wall time [ms] of ``fn()`` over ``repeat`` runs (after one warm-up)."""
-    fn()
-    cpu, wall = [], []
-    for _ in range(repeat):
-        c0, w0 = time.thread_time(), time.perf_counter()
-        fn()
-        cpu.append(time.thread_time() - c0)
-        wall.append(time.perf_counter() - w0)
-    return 1e3 * statistics.median(cpu), 1e3 * statistics.median(wall)
 
 
 def main(argv=None) -> int:

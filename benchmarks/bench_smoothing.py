@@ -31,12 +31,13 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import math  # noqa: E402
-import statistics  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import timed  # noqa: E402
 from scipy.interpolate import make_smoothing_spline  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 
@@ -78,18 +79,6 @@ def _old_discrepancy(s, x):
 
 def old_fit(s, y, z):
     return _old_discrepancy(s, y), _old_discrepancy(s, z)
-
-
-def timed(fn, repeat: int) -> tuple[float, float]:
-    """Median thread CPU and wall time [ms] of ``fn()`` over ``repeat`` runs (after one warm-up)."""
-    fn()
-    cpu, wall = [], []
-    for _ in range(repeat):
-        c0, w0 = time.thread_time(), time.perf_counter()
-        fn()
-        cpu.append(time.thread_time() - c0)
-        wall.append(time.perf_counter() - w0)
-    return 1e3 * statistics.median(cpu), 1e3 * statistics.median(wall)
 
 
 def cases():
