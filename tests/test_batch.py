@@ -255,6 +255,8 @@ def test_corrupt_files_are_error_rows_on_every_rail_exit_0_unless_strict(synth, 
     df = read_table(out)
     assert len(df) == 8 and (df.status == "error").sum() == 4
     assert set(df[df.status == "error"].file.map(lambda f: Path(f).name)) == {"corrupt1.whl", "corrupt2.whl"}
+    # an error row still says which rail it was paired with
+    assert sorted(df[df.status == "error"].rail.astype(str)) == ["54E1", "54E1", "60E1", "60E1"]
     assert main(["fleet", str(d / "corrupt1.whl"), *FAST_ARGS, "--strict"]) == 1
 
 

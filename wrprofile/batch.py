@@ -400,6 +400,15 @@ def _head_width(rail):
     return _WIDTH_CACHE[key]
 
 
+def _rail_name(spec, smoothing):
+    """The rail's name for the error row of a wheel that could not be read (None when the
+    rail cannot be read either; that error shows in the rows of the readable wheels)."""
+    try:
+        return _rail(spec, smoothing).name
+    except Exception:  # noqa: BLE001 - an error row must not raise
+        return None
+
+
 def _wheel(spec, side, smoothing):
     from wrprofile.io import load_profile
 
@@ -438,6 +447,7 @@ def analyse_task(task: Task, options: FleetOptions = FleetOptions()) -> list[dic
             warnings.simplefilter("always")
             if wheel_exc is not None:
                 _error_update(row, wheel_exc)
+                row["rail"] = _rail_name(pr.rail, options.smoothing)
             else:
                 try:
                     _analyse_pair(row, wheel, measures, pr, options)
