@@ -20,16 +20,18 @@ def acceptance(tmp_path_factory, shared_data):
     import contextlib
     import io
 
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
+    buf, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(err):
         code = main(["compare", "--wheels", "S1002", str(wheel), "--rails", "60E1", "54E1", "--inclination", "1:40",
                      "-o", str(out)])
     assert code == 0
-    return out, buf.getvalue()
+    return out, buf.getvalue(), err.getvalue()
 
 
 def test_compare_four_rows_and_overlays(acceptance):
-    out, text = acceptance
+    out, text, err = acceptance
+    # the measured wheel's smoothing is said once for the run, not once per rail
+    assert sum("Car7216_0001r" in line and "smoothed" in line for line in err.splitlines()) == 1, err
     df = pd.read_csv(out / "summary.csv", dtype={"wheel": str, "rail": str})  # "60E1" is no number
     assert len(df) == 4
     assert list(zip(df.wheel.map(lambda s: s.split("/")[-1]), df.rail)) == [

@@ -109,9 +109,10 @@ def load_pair_profile(spec: str, kind: str, side: str, *, align: bool = True, sm
     return load_profile(spec, kind=kind, side=side, **options)
 
 
-def _print_profile_warnings(profiles) -> None:
-    """Doubtful conventions found while reading (provenance steps 'warning: ...') go to stderr, once each."""
-    seen = set()
+def _print_profile_warnings(profiles, said: set | None = None) -> None:
+    """Doubtful conventions found while reading (provenance steps 'warning: ...') go to stderr,
+    once each (``said``: the lines already printed by this run, shared by its setups)."""
+    seen = set() if said is None else said
     for p in profiles:
         for step in p.provenance.steps:
             if step.startswith("warning:") and (p.label, step) not in seen:
@@ -119,9 +120,10 @@ def _print_profile_warnings(profiles) -> None:
                 print(f"wrprofile: {p.label}: {step}", file=sys.stderr)
 
 
-def _print_smoothing(profiles: dict) -> None:
+def _print_smoothing(profiles: dict, said: set | None = None) -> None:
     """One stderr line per measured profile file: how its curve was smoothed (strength,
-    residual rms, estimated noise; ``Profile.smoothing_summary``)."""
+    residual rms, estimated noise; ``Profile.smoothing_summary``); a file already reported
+    in ``said`` (the lines printed by this run, shared by its setups) is not repeated."""
     seen = {}
     for slot, p in profiles.items():
         if p.analytic:
@@ -132,10 +134,14 @@ def _print_smoothing(profiles: dict) -> None:
         sides = [u[0] for u in uses]
         kind, p = uses[0][1], uses[0][2]
         who = f"{kind}s" if len(sides) == 2 else f"{sides[0]} {kind}"
+        if said is not None:
+            if (p.label, p.content_key) in said:
+                continue
+            said.add((p.label, p.content_key))
         print(f"wrprofile: {who} {p.label}: {p.smoothing_summary}", file=sys.stderr)
 
 
-def setup_from_args(args) -> Setup:
+def setup_from_args(args, said: set | None = None) -> Setup:
     """The :class:`~wrprofile.assembly.Setup` described by the pair options.
 
     Decisions taken for the user are printed to stderr, one line each: how each measured
@@ -143,6 +149,8 @@ def setup_from_args(args) -> Setup:
     measured rail is upright or already inclined (:func:`wrprofile.assembly.decide_rail_position`,
     overridden by ``--rail-inclined`` / ``--rail-upright``), and a wheel's r0 taken from its
     file's header diameter (:func:`wrprofile.assembly.r0_from_header`, overridden by ``--r0``).
+    ``said`` is a set shared by the setups of one run (``compare`` builds one per pair): a
+    profile's smoothing line and reading warnings are then printed once, not once per pair.
     """
     wl = args.wheel_left or args.wheel or "S1002"
     wr = args.wheel_right or args.wheel or "S1002"
@@ -157,8 +165,8 @@ def setup_from_args(args) -> Setup:
         rail_left=load_pair_profile(rl, "rail", "left", align=args.rail_origin_offset is None, smoothing=smoothing),
         rail_right=load_pair_profile(rr, "rail", "right", align=args.rail_origin_offset is None, smoothing=smoothing),
     )
-    _print_profile_warnings(profiles.values())
-    _print_smoothing(profiles)
+    _print_profile_warnings(profiles.values(), said)
+    _print_smoothing(profiles, said)
     r0 = {}
     for side in ("left", "right"):
         given = getattr(args, f"r0_{side}")

@@ -118,11 +118,11 @@ def run(args) -> int:
 
 def _setups(args, pairs, bar):
     """One Setup per pair (the profiles read once; a bad file or name is a user error for the whole run)."""
-    setups = {}
+    setups, said = {}, set()  # each file's smoothing and warnings are said once, not once per pair
     for w, r in pairs:
         ns = copy.copy(args)
         ns.wheel, ns.rail = w, r
-        setups[(w, r)] = setup_from_args(ns)
+        setups[(w, r)] = setup_from_args(ns, said)
         bar.update()
     return setups
 
