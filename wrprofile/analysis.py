@@ -27,7 +27,7 @@ import numpy as np
 
 from wrprofile.assembly import Setup, lateral_play
 from wrprofile._display import Display
-from wrprofile.conicity import METHODS, ConicityResult
+from wrprofile.conicity import METHODS, ConicityResult, setup_lateral_play
 from wrprofile.contact import DEFAULT_TOLERANCE, ContactTable, contact_table
 from wrprofile.errors import WrProfileError
 from wrprofile._units import renamed
@@ -284,7 +284,9 @@ class ConicityMap(Display):
     reference_amplitude : ndarray (n_b, n_g)
         The amplitude used in each cell [mm] (from that cell's ``TG − SR``).
     lateral_play : ndarray (n_b, n_g)
-        ``TG − SR`` of each cell [mm].
+        ``TG − SR`` of each cell [mm]; NaN where it cannot be measured (a rail without a
+        gauge point, a wheel without a flange: the reference amplitude is then 3 mm,
+        :func:`wrprofile.conicity.setup_lateral_play`).
     errors : tuple of str
         One line per failed cell.
     base : dict
@@ -362,10 +364,8 @@ def conicity_map(setup: Setup, gauges=None, flange_backs=None, *, y=None, roll: 
                     res, _ = pair_conicity(t, amplitudes_mm=[1.0])
                 tg[i, j] = res.tan_gamma_e_reference
                 ref[i, j] = res.reference_amplitude
-                try:
-                    play[i, j] = lateral_play(s)
-                except WrProfileError:
-                    pass
+                known, _ = setup_lateral_play(s)  # None: no gauge point or no flange (the rule assumed 3 mm)
+                play[i, j] = np.nan if known is None else known
             except WrProfileError as exc:
                 errors.append(f"gauge {gg:g} mm, flange-back {fb:g} mm: {exc}")
             if progress is not None:
