@@ -33,6 +33,15 @@ def write_stdout_table(data) -> None:
     sys.stdout.write(csv_text(data))
 
 
+def rows_every_mm(y) -> range:
+    """Row indices of the shifts ``y`` [mm] about 1 mm apart: the on-screen summary of a
+    table too wide to print whole (``hertz``, ``creep`` without ``-o``)."""
+    import numpy as np
+
+    step = max(1, int(round(1.0 / np.median(np.diff(y))))) if len(y) > 1 else 1
+    return range(0, len(y), step)
+
+
 def add_quiet(parser) -> None:
     """``-q/--quiet``: print nothing on success except what was asked for (``--json``, ``-o -``)."""
     parser.add_argument("-q", "--quiet", action="store_true",

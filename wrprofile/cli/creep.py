@@ -221,10 +221,11 @@ def _print_pair_summary(res, n_columns: int) -> None:
     print(f"creep along the pair: {res.y.size} shifts; {_METHOD_TEXT}")
     print(f"{'y [mm]':>7} {'C11_L':>6} {'F_x_L [kN]':>10} {'F_y_L [kN]':>10} {'state_L':>12} "
           f"{'C11_R':>6} {'F_x_R [kN]':>10} {'F_y_R [kN]':>10} {'state_R':>12}")
+    from wrprofile.cli._output import rows_every_mm
+
     y = res.y
-    step = max(1, int(round(1.0 / np.median(np.diff(y))))) if y.size > 1 else 1
     left, right = res.point("left"), res.point("right")
-    for i in range(0, y.size, step):
+    for i in rows_every_mm(y):
         print(f"{y[i]:7.2f} {left.c11[i]:6.2f} {left.force_x[i] / 1e3:10.2f} {left.force_y[i] / 1e3:10.2f} "
               f"{str(left.state[i]) or '-':>12} {right.c11[i]:6.2f} {right.force_x[i] / 1e3:10.2f} "
               f"{right.force_y[i] / 1e3:10.2f} {str(right.state[i]) or '-':>12}")

@@ -233,11 +233,12 @@ def _print_pair_summary(res, summary: dict, flagged: int, n_columns: int) -> Non
     print(f"{flagged} primary contact point(s) outside Hertz's validity")
     print(f"{'y [mm]':>7} {'a_L [mm]':>8} {'b_L [mm]':>8} {'p_max_L [MPa]':>13} {'flag_L':>20} "
           f"{'a_R [mm]':>8} {'b_R [mm]':>8} {'p_max_R [MPa]':>13} {'flag_R':>20}")
+    from wrprofile.cli._output import rows_every_mm
+
     y = res.y
-    step = max(1, int(round(1.0 / np.median(np.diff(y))))) if y.size > 1 else 1
     left, right = res.point("left"), res.point("right")
     rl, rr = flag_reason(left.flag), flag_reason(right.flag)
-    for i in range(0, y.size, step):
+    for i in rows_every_mm(y):
         print(f"{y[i]:7.2f} {left.a[i]:8.3f} {left.b[i]:8.3f} {left.max_pressure[i]:13.1f} "
               f"{str(rl[i]):>20} {right.a[i]:8.3f} {right.b[i]:8.3f} "
               f"{right.max_pressure[i]:13.1f} {str(rr[i]):>20}")
