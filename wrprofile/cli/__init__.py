@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import difflib
 import importlib
 import io
-import pkgutil
+import os
 import re
 import sys
 import warnings
@@ -67,6 +66,8 @@ class _Parser(argparse.ArgumentParser):
 
     def _did_you_mean(self, message: str) -> str:
         """``; did you mean 'contact'?`` for a mistyped command, option or choice."""
+        import difflib
+
         m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if m:
             choices = re.findall(r"'([^']*)'", m.group(2))
@@ -127,8 +128,30 @@ COMMANDS = {
 
 
 def command_modules() -> list[str]:
-    """Names of the command modules of this package (``_`` helpers excluded)."""
-    return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+    """Names of the command modules of this package (``_`` helpers excluded).
+
+    The folder is listed directly (``pkgutil.iter_modules`` would import ``inspect`` and
+    ``typing``, a fifth of the start-up of ``--version``); a package that is not a folder
+    (a zip import) falls back to ``pkgutil``.
+    """
+    from importlib.machinery import all_suffixes
+
+    suffixes = sorted(all_suffixes(), key=len, reverse=True)
+    names = set()
+    for folder in __path__:
+        try:
+            entries = os.listdir(folder)
+        except OSError:
+            import pkgutil
+
+            return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+        for entry in entries:
+            stem = next((entry[: -len(s)] for s in suffixes if entry.endswith(s)), None)
+            if stem is None and os.path.isfile(os.path.join(folder, entry, "__init__.py")):
+                stem = entry  # a sub-package
+            if stem and stem.isidentifier() and not stem.startswith("_"):
+                names.add(stem)
+    return sorted(names)
 
 
 def _chosen_command(argv) -> str | None:
@@ -183,6 +206,11 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv == ["--version"]:  # what argparse's version action prints, without building the parser
+        from wrprofile import __version__
+
+        print(f"wrprofile {__version__}")
+        return EXIT_OK
     parser = build_parser(argv)
     args = parser.parse_args(argv)
     args._argv = list(sys.argv[1:] if argv is None else argv)  # the exact command, for reports

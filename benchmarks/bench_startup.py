@@ -1,0 +1,195 @@
+"""Benchmark of the command line as a process: start-up and one contact run (issue 9).
+
+Run:  PYTHONPATH=. python benchmarks/bench_startup.py [--repeat 9] [--source]
+
+Each command runs as a fresh process, the commands alternating, ``--repeat`` rounds
+(default 9, after one warm-up round); the figures are medians of the wall time
+(``time.perf_counter`` around the process) and of the process CPU time (user + system
+of the child, ``os.times``):
+
+* ``python -c pass``: the interpreter alone;
+* the floor ``python -c "import numpy, scipy.interpolate"``: what any command that fits a
+  spline has to load;
+* ``wrprofile --version`` and ``wrprofile --help`` (no numeric library may be imported);
+* ``wrprofile contact -o out.csv``: S1002 on 60E1 at 1:40, 201 shifts (the defaults).
+
+The commands run as ``python -m wrprofile`` of this checkout.  By default the children
+run with the bytecode cached, as after ``pip install`` (which compiles it): a private
+``PYTHONPYCACHEPREFIX`` in the temporary folder, filled by the warm-up round.  With
+``--source`` the environment is kept as it is; with ``PYTHONDONTWRITEBYTECODE=1`` (the
+development setup here) the package is then compiled from source in every run.
+
+Then the breakdown of the contact run, medians of ``--repeat`` child processes that run
+the command in-process, with thread CPU (``time.thread_time``) and wall time per step:
+the floor imports, the imports of ``wrprofile`` beyond them (per top-level package), the
+argument parsing, the setup (the four standard profiles and the assembly), the
+``contact_table`` sweep itself, writing the CSV and its sidecar, and the rest (summary
+lines).  It also lists the modules the run imports beyond the floor, and whether
+``--version`` imports numpy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Run in a child process: one contact run in-process, timed per step; prints one JSON line.
+_STEPS = r"""
+import json, sys, time
+out_path = sys.argv[1]
+marks = []
+def mark(step):
+    marks.append((step, time.perf_counter(), time.thread_time()))
+mark("start")
+import numpy, scipy.interpolate
+mark("floor imports (numpy, scipy.interpolate)")
+floor = set(sys.modules)
+import wrprofile.cli
+import wrprofile.cli.contact
+import wrprofile.contact
+mark("wrprofile imports (cli, contact command, engine)")
+import wrprofile.cli.contact as cc
+import wrprofile.contact as engine
+steps = {}
+def timed(module, name, step):
+    fn = getattr(module, name)
+    def wrapper(*a, **k):
+        c0, w0 = time.thread_time(), time.perf_counter()
+        before = set(sys.modules)
+        try:
+            return fn(*a, **k)
+        finally:
+            w, c = time.perf_counter() - w0, time.thread_time() - c0
+            old = steps.get(step, (0.0, 0.0, []))
+            steps[step] = (old[0] + w, old[1] + c, old[2] + sorted(set(sys.modules) - before))
+    setattr(module, name, wrapper)
+timed(cc, "setup_from_args", "setup (profiles, assembly)")
+timed(engine, "contact_table", "contact_table (the sweep)")
+timed(cc, "write_output", "write CSV + sidecar")
+import contextlib, io
+c0, w0 = time.thread_time(), time.perf_counter()
+with contextlib.redirect_stdout(io.StringIO()):
+    status = wrprofile.cli.main(["contact", "-o", out_path])
+total = (time.perf_counter() - w0, time.thread_time() - c0)
+mark("end")
+res = {}
+for (_, w0, c0), (step, w1, c1) in zip(marks, marks[1:-1]):
+    res[step] = [w1 - w0, c1 - c0, []]
+inner_w, inner_c = 0.0, 0.0
+for step, (w, c, mods) in steps.items():
+    res[step] = [w, c, sorted({m.split(".")[0] for m in mods})]
+    inner_w += w
+    inner_c += c
+res["parsing, summary lines, rest"] = [total[0] - inner_w, total[1] - inner_c, []]
+beyond = sorted(set(sys.modules) - floor)
+groups = {}
+for m in beyond:
+    groups.setdefault(m.split(".")[0], []).append(m)
+print(json.dumps({"status": status, "steps": res, "beyond_floor": {k: len(v) for k, v in groups.items()}}))
+"""
+
+
+def _env(bytecode_dir: str | None) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.setdefault(v, "1")
+    if bytecode_dir is not None:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = bytecode_dir
+    return env
+
+
+def _run(cmd, env) -> tuple[float, float]:
+    """Wall and CPU (user + system) time [s] of one child process."""
+    t0, c0 = time.perf_counter(), os.times()
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, cwd=ROOT)
+    c1 = os.times()
+    return time.perf_counter() - t0, (c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)
+
+
+def process_times(cmds: dict, env: dict, repeat: int) -> dict:
+    """Medians of wall and CPU [s] per command over ``repeat`` alternating rounds (after a warm-up)."""
+    for c in cmds.values():
+        _run(c, env)
+    times = {k: [] for k in cmds}
+    for _ in range(repeat):
+        for k, c in cmds.items():
+            times[k].append(_run(c, env))
+    return {k: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v)) for k, v in times.items()}
+
+
+def breakdown(env: dict, repeat: int, out: str) -> tuple[dict, dict]:
+    """Medians per step [s] of the contact run in-process, over ``repeat`` child processes."""
+    runs = []
+    for _ in range(repeat):
+        text = subprocess.run([sys.executable, "-c", _STEPS, out], check=True, env=env, cwd=ROOT,
+                              capture_output=True, text=True).stdout
+        runs.append(json.loads(text.strip().splitlines()[-1]))
+    steps = {}
+    for step in runs[0]["steps"]:
+        steps[step] = (statistics.median(r["steps"][step][0] for r in runs),
+                       statistics.median(r["steps"][step][1] for r in runs),
+                       runs[0]["steps"][step][2])
+    return steps, runs[0]["beyond_floor"]
+
+
+def numeric_imports(cmd, env) -> list[str]:
+    """The numeric libraries a command imports (``-X importtime``)."""
+    err = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, cwd=ROOT, capture_output=True,
+                         text=True).stderr
+    names = {line.split("|")[-1].strip().split(".")[0] for line in err.splitlines() if line.startswith("import time:")}
+    return sorted(names & {"numpy", "scipy", "pandas", "matplotlib", "shapely", "pyarrow"})
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=9, help="rounds per figure (median), default 9")
+    ap.add_argument("--source", action="store_true",
+                    help="keep the environment's bytecode setting (PYTHONDONTWRITEBYTECODE=1: compile from source)")
+    args = ap.parse_args(argv)
+    r = args.repeat
+    py = sys.executable
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "out.csv")
+        env = _env(None if args.source else str(Path(tmp) / "pycache"))
+        cmds = {
+            "python -c pass": [py, "-c", "pass"],
+            "floor: python -c 'import numpy, scipy.interpolate'": [py, "-c", "import numpy, scipy.interpolate"],
+            "wrprofile --version": [py, "-m", "wrprofile", "--version"],
+            "wrprofile --help": [py, "-m", "wrprofile", "--help"],
+            "wrprofile contact -o out.csv (201 shifts)": [py, "-m", "wrprofile", "contact", "-o", out],
+        }
+        mode = ("environment as is" + (" (PYTHONDONTWRITEBYTECODE=1: the package compiled from source each run)"
+                                       if os.environ.get("PYTHONDONTWRITEBYTECODE") else "")
+                if args.source else "bytecode cached (as installed)")
+        print(f"CLI processes, {mode}; medians of {r} alternating rounds: wall / CPU (user + system) [s]")
+        pt = process_times(cmds, env, r)
+        base, floor = pt["python -c pass"], pt["floor: python -c 'import numpy, scipy.interpolate'"]
+        for k, (w, c) in pt.items():
+            ref = "floor" if "contact" in k else "python -c pass"
+            rw, rc = (floor if ref == "floor" else base)
+            extra = "" if k.startswith(("python", "floor")) else f"   {w - rw:+.3f} / {c - rc:+.3f} s above {ref}"
+            print(f"  {k:50s} {w:6.3f} / {c:6.3f}{extra}")
+        print(f"  numeric libraries imported by --version: {', '.join(numeric_imports(cmds['wrprofile --version'], env)) or 'none'}; "
+              f"by --help: {', '.join(numeric_imports(cmds['wrprofile --help'], env)) or 'none'}")
+        steps, beyond = breakdown(env, r, out)
+        print(f"breakdown of the contact run in-process, medians of {r} processes: wall / thread CPU [ms]")
+        for step, (w, c, mods) in steps.items():
+            new = f"   (imports {', '.join(mods)})" if mods else ""
+            print(f"  {step:50s} {w * 1e3:7.1f} / {c * 1e3:7.1f}{new}")
+        print("  modules imported beyond the floor: " + ", ".join(f"{k} {v}" for k, v in sorted(beyond.items())))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
