@@ -25,7 +25,6 @@ numeric modules need only the mixin; pandas is imported only inside ``to_datafra
 
 from __future__ import annotations
 
-import html
 import math
 
 import numpy as np
@@ -45,6 +44,8 @@ class Summary(str):
         return str(self)
 
     def _repr_html_(self) -> str:
+        import html  # only in a notebook
+
         return f"<pre>{html.escape(str(self))}</pre>"
 
 
@@ -466,6 +467,8 @@ class Display:
         return fn(self)
 
     def _repr_html_(self) -> str:
+        import html  # only in a notebook
+
         title = html.escape(type(self).__name__)
         body = "<br>".join(html.escape(line) for line in self._summary_lines())
         table = ""

@@ -92,6 +92,7 @@ from wrprofile.profile import (
     SIZE_RANGE_MM,
     ZIGZAG_ANGLE_DEG,
     Profile,
+    check_kind,
     noise_reversals,
 )
 from wrprofile.profile import _DENSE_DS  # the spacing of Profile._dense
@@ -238,16 +239,6 @@ def check_units(value: str | None) -> str | None:
     v = str(value).strip().lower()
     if v not in UNIT_NAMES:
         raise UnitError(f"units must be one of {', '.join(UNIT_NAMES)}, got {value!r}")
-    return v
-
-
-def check_kind(value: str | None) -> str | None:
-    """Validate a kind option (``"wheel"``, ``"rail"``); ``None`` passes through (``ProfileError`` otherwise)."""
-    if value is None:
-        return None
-    v = str(value).strip().lower()
-    if v not in KINDS:
-        raise ProfileError(f"kind must be one of {', '.join(KINDS)}, got {value!r}")
     return v
 
 

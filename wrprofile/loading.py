@@ -66,6 +66,12 @@ def load(spec, *, kind: str | None = None, side: str | None = None, **options) -
     if not isinstance(spec, (str, os.PathLike)):
         raise ProfileError(f"a profile is a standard name, a file path or a Profile, got {type(spec).__name__} "
                            f"{spec!r}")
+    if not os.path.lexists(os.fspath(spec)) and set(options) <= {"align"}:
+        # nothing of that name on disk: a standard name, loaded without importing the file readers
+        # (wrprofile.io, a third of the start-up of ``wrprofile contact``); the same as load_profile
+        from wrprofile.standards import load_standard
+
+        return load_standard(os.fspath(spec), kind=kind, side=side, **options)
     from wrprofile.io import load_profile
 
     return load_profile(os.fspath(spec), kind=kind, side=side, **options)

@@ -901,6 +901,16 @@ _NOISE_TRIM_FACTOR = math.sqrt(1.0 - 2.0 * _NOISE_TRIM * math.exp(-0.5 * _NOISE_
 EXACT_NOISE = 1e-9
 
 
+def check_kind(value: str | None) -> str | None:
+    """Validate a kind option (``"wheel"``, ``"rail"``); ``None`` passes through (``ProfileError`` otherwise)."""
+    if value is None:
+        return None
+    v = str(value).strip().lower()
+    if v not in KINDS:
+        raise ProfileError(f"kind must be one of {', '.join(KINDS)}, got {value!r}")
+    return v
+
+
 def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: str, analytic: bool = False) -> None:
     if kind not in KINDS:
         raise ProfileError(f"{label}: kind must be one of {KINDS}, got {kind!r}")
@@ -954,6 +964,8 @@ def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: 
             f"{label}: points run from y={y[0]:.3f} to y={y[-1]:.3f} mm; canonical order is {what} "
             "(increasing y) - reverse the point order or let the reader detect the convention"
         )
+    if np.all(np.diff(y) > 0):
+        return  # a graph over strictly increasing y cannot cross itself (every standard profile: no shapely import)
     from shapely import LineString
 
     line = LineString(np.column_stack((y, z)))

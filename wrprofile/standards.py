@@ -36,6 +36,7 @@ rails 46 kg/m and above (rail head geometry as implemented by rohrbecka/EN13674)
 
 from __future__ import annotations
 
+import io
 import json
 import math
 from dataclasses import dataclass
@@ -46,12 +47,14 @@ import numpy as np
 
 from wrprofile._resources import resource_text
 from wrprofile.errors import ProfileError, ProfileFormatError
-from wrprofile.profile import SIDES, Profile, Provenance
+from wrprofile.profile import SIDES, Profile, Provenance, check_kind
 
 __all__ = [
     "GENERATOR_VERSION",
     "DEFAULT_SPACING",
     "STANDARD_NAMES",
+    "standard_name_of",
+    "load_standard",
     "ALIASES",
     "CSV_COLUMNS",
     "Element",
@@ -968,8 +971,12 @@ def parse_csv(text: str, *, label: str = "<csv>") -> tuple[dict[str, str], np.nd
     if i >= len(lines) or lines[i].strip().replace(" ", "") != CSV_COLUMNS:
         found = lines[i].strip() if i < len(lines) else "end of file"
         raise ProfileFormatError(f"{label}: expected the column line {CSV_COLUMNS!r} after the header, found {found!r}")
-    try:
-        data = np.array([row.split(",") for row in lines[i + 1 :] if row.strip()], dtype=float).reshape(-1, 2)
+    rows = [row for row in lines[i + 1 :] if row.strip()]
+    try:  # numpy's C reader (a third of the time of a list of split rows; the same numbers)
+        data = (np.loadtxt(io.StringIO("\n".join(rows)), delimiter=",", comments=None, ndmin=2, dtype=float)
+                if rows else np.empty((0, 2)))
+        if data.shape[1] != 2:
+            raise ValueError(f"{data.shape[1]} numbers per row")
     except ValueError as exc:
         raise ProfileFormatError(f"{label}: malformed data rows ({exc}); expected two numbers per row") from None
     return header, data[:, 0].copy(), data[:, 1].copy()
@@ -1021,6 +1028,69 @@ def _load(n: str, side: str, requested_alias: str | None) -> Profile:
     )
     _ = p.band  # build the spline and the z(y) table once, for the cached instance
     return p
+
+
+def standard_name_of(spec: str) -> str:
+    """The canonical standard name of ``spec`` (a name that is no existing file).
+
+    Raises
+    ------
+    ProfileError
+        ``spec`` is no standard name: "no such file" when it looks like a path (a suffix or a
+        folder separator), else "neither a file nor a standard profile"; the message lists
+        the standard names.
+    """
+    try:
+        return canonical_name(str(spec))
+    except ProfileError:
+        from pathlib import Path
+
+        text = str(spec)
+        looks_like_path = Path(text).suffix != "" or "/" in text or "\\" in text
+        what = f"no such file: {spec}" if looks_like_path else f"{spec!r} is neither a file nor a standard profile"
+        raise ProfileError(f"{what} (standard profiles: {', '.join(STANDARD_NAMES)})") from None
+
+
+def load_standard(spec: str, *, kind: str | None = None, side: str | None = "right", align: bool = True) -> Profile:
+    """The standard profile named ``spec`` as a loader gives it (``wrprofile.load``,
+    ``wrprofile.io.load_profile`` when no file of that name exists).
+
+    Parameters
+    ----------
+    spec : str
+        A standard name or alias (:func:`standard_name_of`).
+    kind : {"wheel", "rail"} or None
+        The kind expected (``ProfileKindError`` for the other).
+    side : {"right", "left"} or None
+        Where the profile is used (None: right).
+    align : bool
+        ``False`` (keep the profile's own origin) is a no-op for a standard profile, whose own
+        origin is the canonical one; it is recorded in the provenance.
+
+    Raises
+    ------
+    ProfileError, ProfileKindError
+    """
+    from dataclasses import replace
+
+    from wrprofile.errors import ProfileKindError
+
+    kind = check_kind(kind)
+    standard_name_of(spec)  # the error naming the standard names
+    profile = standard_profile(str(spec), side=side or "right")
+    if kind is not None and profile.kind != kind:
+        raise ProfileKindError(
+            f"a {profile.kind} given where a {kind} is expected: {spec} is the standard {profile.kind} profile "
+            f"{profile.name}"
+        )
+    if align is False:
+        # meaningful, and a no-op: the definition's own origin is the canonical one
+        origin = ("the flange back at y = -70, the taping line at y = 0, z(0) = 0" if profile.kind == "wheel" else
+                  "the top of the head at z = 0 on its centre line y = 0")
+        profile = replace(profile, provenance=profile.provenance.with_step(
+            f"not aligned (align=False): the standard's own origin is kept - it is the canonical one ({origin}), "
+            "so nothing moves"))
+    return profile
 
 
 def standard_profile(name: str, *, side: str = "right") -> Profile:

@@ -92,14 +92,15 @@ def _smoothing_arg(text: str):
 
 
 def load_pair_profile(spec: str, kind: str, side: str, *, align: bool = True, smoothing=None):
-    """A profile from a file path or a standard name (via ``wrprofile.io.load_profile``).
+    """A profile from a file path or a standard name (via ``wrprofile.load``: a standard name
+    does not import the file readers).
 
     ``align=False`` keeps a file's own origin (rails placed by ``--rail-origin-offset``);
     ``smoothing`` applies to files only (a standard profile is exact and interpolated).
     """
     from pathlib import Path
 
-    from wrprofile.io import load_profile
+    from wrprofile.loading import load as load_profile
 
     options = {}
     if not align:

@@ -499,12 +499,7 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
         return profile
     from wrprofile import standards
 
-    try:
-        name = standards.canonical_name(str(spec))
-    except ProfileError:
-        looks_like_path = path.suffix != "" or "/" in str(spec) or "\\" in str(spec)
-        what = f"no such file: {spec}" if looks_like_path else f"{spec!r} is neither a file nor a standard profile"
-        raise ProfileError(f"{what} (standard profiles: {', '.join(standards.STANDARD_NAMES)})") from None
+    name = standards.standard_name_of(str(spec))
     unknown = sorted(set(options) - set(_READ_DEFAULTS))
     if unknown:
         raise TypeError(f"load_profile() got unexpected keyword argument(s): {', '.join(unknown)}")
@@ -516,20 +511,7 @@ def load_profile(spec: str, *, kind: str | None = None, side: str | None = "righ
             "generated from its definition in the canonical frame and interpolated exactly - drop the option, or "
             "export it to a file first (wrprofile convert) to read that with options"
         )
-    profile = standards.standard_profile(str(spec), side=side or "right")
-    if kind is not None and profile.kind != kind:
-        raise ProfileKindError(
-            f"a {profile.kind} given where a {kind} is expected: {spec} is the standard {profile.kind} profile "
-            f"{profile.name}"
-        )
-    if options.get("align", True) is False:
-        # meaningful, and a no-op: the definition's own origin is the canonical one
-        origin = ("the flange back at y = -70, the taping line at y = 0, z(0) = 0" if profile.kind == "wheel" else
-                  "the top of the head at z = 0 on its centre line y = 0")
-        profile = replace(profile, provenance=profile.provenance.with_step(
-            f"not aligned (align=False): the standard's own origin is kept - it is the canonical one ({origin}), "
-            "so nothing moves"))
-    return profile
+    return standards.load_standard(str(spec), kind=kind, side=side, align=options.get("align", True))
 
 
 #: Defaults of the reading options of :func:`read_profile` (a standard profile accepts only these).
