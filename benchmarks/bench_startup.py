@@ -98,9 +98,9 @@ print(json.dumps({"status": status, "steps": res, "beyond_floor": {k: len(v) for
 """
 
 
-def _env(bytecode_dir: str | None) -> dict:
+def _env(bytecode_dir: str | None, root: Path = ROOT) -> dict:
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env["PYTHONPATH"] = str(root) + os.pathsep + env.get("PYTHONPATH", "")
     for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         env.setdefault(v, "1")
     if bytecode_dir is not None:
@@ -112,40 +112,48 @@ def _env(bytecode_dir: str | None) -> dict:
 def _run(cmd, env) -> tuple[float, float]:
     """Wall and CPU (user + system) time [s] of one child process."""
     t0, c0 = time.perf_counter(), os.times()
-    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, cwd=ROOT)
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
     c1 = os.times()
     return time.perf_counter() - t0, (c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)
 
 
-def process_times(cmds: dict, env: dict, repeat: int) -> dict:
-    """Medians of wall and CPU [s] per command over ``repeat`` alternating rounds (after a warm-up)."""
-    for c in cmds.values():
+def process_times(cmds: dict, envs: dict, repeat: int) -> dict:
+    """Medians of wall and CPU [s] per (tree, command) over ``repeat`` alternating rounds (after a
+    warm-up); the commands of ``python`` alone run once per round, those of wrprofile once per tree."""
+    jobs = {(tree, k): (c, env) for tree, env in envs.items() for k, c in cmds.items()
+            if tree == next(iter(envs)) or "wrprofile" in k}
+    for c, env in jobs.values():
         _run(c, env)
-    times = {k: [] for k in cmds}
+    times = {k: [] for k in jobs}
     for _ in range(repeat):
-        for k, c in cmds.items():
+        for k, (c, env) in jobs.items():
             times[k].append(_run(c, env))
     return {k: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v)) for k, v in times.items()}
 
 
-def breakdown(env: dict, repeat: int, out: str) -> tuple[dict, dict]:
-    """Medians per step [s] of the contact run in-process, over ``repeat`` child processes."""
-    runs = []
+def breakdown(envs: dict, repeat: int, out: str) -> dict:
+    """Medians per step [s] of the contact run in-process, over ``repeat`` child processes per tree
+    (the trees alternating): ``{tree: (steps, modules beyond the floor)}``."""
+    runs = {tree: [] for tree in envs}
     for _ in range(repeat):
-        text = subprocess.run([sys.executable, "-c", _STEPS, out], check=True, env=env, cwd=ROOT,
-                              capture_output=True, text=True).stdout
-        runs.append(json.loads(text.strip().splitlines()[-1]))
-    steps = {}
-    for step in runs[0]["steps"]:
-        steps[step] = (statistics.median(r["steps"][step][0] for r in runs),
-                       statistics.median(r["steps"][step][1] for r in runs),
-                       runs[0]["steps"][step][2])
-    return steps, runs[0]["beyond_floor"]
+        for tree, env in envs.items():
+            text = subprocess.run([sys.executable, "-c", _STEPS, out], check=True, env=env,
+                                  capture_output=True, text=True).stdout
+            runs[tree].append(json.loads(text.strip().splitlines()[-1]))
+    result = {}
+    for tree, rs in runs.items():
+        steps = {}
+        for step in rs[0]["steps"]:
+            steps[step] = (statistics.median(r["steps"][step][0] for r in rs),
+                           statistics.median(r["steps"][step][1] for r in rs),
+                           rs[0]["steps"][step][2])
+        result[tree] = (steps, rs[0]["beyond_floor"])
+    return result
 
 
 def numeric_imports(cmd, env) -> list[str]:
     """The numeric libraries a command imports (``-X importtime``)."""
-    err = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, cwd=ROOT, capture_output=True,
+    err = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, capture_output=True,
                          text=True).stderr
     names = {line.split("|")[-1].strip().split(".")[0] for line in err.splitlines() if line.startswith("import time:")}
     return sorted(names & {"numpy", "scipy", "pandas", "matplotlib", "shapely", "pyarrow"})
@@ -156,38 +164,69 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=9, help="rounds per figure (median), default 9")
     ap.add_argument("--source", action="store_true",
                     help="keep the environment's bytecode setting (PYTHONDONTWRITEBYTECODE=1: compile from source)")
+    ap.add_argument("--baseline", metavar="CHECKOUT",
+                    help="another checkout of wrprofile (e.g. a worktree of an older commit) measured in the same "
+                         "rounds, alternating, with the ratios")
     args = ap.parse_args(argv)
+    here = os.getcwd()
+    with tempfile.TemporaryDirectory() as tmp:
+        # the children run in the temporary folder: ``python -m``/``-c`` put the working folder first on sys.path
+        os.chdir(tmp)
+        try:
+            return _measure(args, tmp)
+        finally:
+            os.chdir(here)
+
+
+def _measure(args, tmp: str) -> int:
     r = args.repeat
     py = sys.executable
-    with tempfile.TemporaryDirectory() as tmp:
-        out = str(Path(tmp) / "out.csv")
-        env = _env(None if args.source else str(Path(tmp) / "pycache"))
-        cmds = {
-            "python -c pass": [py, "-c", "pass"],
-            "floor: python -c 'import numpy, scipy.interpolate'": [py, "-c", "import numpy, scipy.interpolate"],
-            "wrprofile --version": [py, "-m", "wrprofile", "--version"],
-            "wrprofile --help": [py, "-m", "wrprofile", "--help"],
-            "wrprofile contact -o out.csv (201 shifts)": [py, "-m", "wrprofile", "contact", "-o", out],
-        }
-        mode = ("environment as is" + (" (PYTHONDONTWRITEBYTECODE=1: the package compiled from source each run)"
-                                       if os.environ.get("PYTHONDONTWRITEBYTECODE") else "")
-                if args.source else "bytecode cached (as installed)")
-        print(f"CLI processes, {mode}; medians of {r} alternating rounds: wall / CPU (user + system) [s]")
-        pt = process_times(cmds, env, r)
-        base, floor = pt["python -c pass"], pt["floor: python -c 'import numpy, scipy.interpolate'"]
-        for k, (w, c) in pt.items():
-            ref = "floor" if "contact" in k else "python -c pass"
-            rw, rc = (floor if ref == "floor" else base)
-            extra = "" if k.startswith(("python", "floor")) else f"   {w - rw:+.3f} / {c - rc:+.3f} s above {ref}"
-            print(f"  {k:50s} {w:6.3f} / {c:6.3f}{extra}")
-        print(f"  numeric libraries imported by --version: {', '.join(numeric_imports(cmds['wrprofile --version'], env)) or 'none'}; "
-              f"by --help: {', '.join(numeric_imports(cmds['wrprofile --help'], env)) or 'none'}")
-        steps, beyond = breakdown(env, r, out)
-        print(f"breakdown of the contact run in-process, medians of {r} processes: wall / thread CPU [ms]")
+    out = str(Path(tmp) / "out.csv")
+    cache = None if args.source else str(Path(tmp) / "pycache")
+    envs = {"this": _env(cache, ROOT)}
+    if args.baseline:
+        envs["baseline"] = _env(cache, Path(args.baseline).resolve())
+    cmds = {
+        "python -c pass": [py, "-c", "pass"],
+        "floor: python -c 'import numpy, scipy.interpolate'": [py, "-c", "import numpy, scipy.interpolate"],
+        "wrprofile --version": [py, "-m", "wrprofile", "--version"],
+        "wrprofile --help": [py, "-m", "wrprofile", "--help"],
+        "wrprofile contact -o out.csv (201 shifts)": [py, "-m", "wrprofile", "contact", "-o", out],
+    }
+    mode = ("environment as is" + (" (PYTHONDONTWRITEBYTECODE=1: the package compiled from source each run)"
+                                   if os.environ.get("PYTHONDONTWRITEBYTECODE") else "")
+            if args.source else "bytecode cached (as installed)")
+    trees = " and ".join(f"{t} = {Path(e['PYTHONPATH'].split(os.pathsep)[0])}" for t, e in envs.items())
+    print(f"CLI processes, {mode}; {trees}; medians of {r} alternating rounds: wall / CPU (user + system) [s]")
+    pt = process_times(cmds, envs, r)
+    base = pt[("this", "python -c pass")]
+    floor = pt[("this", "floor: python -c 'import numpy, scipy.interpolate'")]
+    for (tree, k), (w, c) in pt.items():
+        ref = "floor" if "contact" in k else "python -c pass"
+        rw, rc = (floor if ref == "floor" else base)
+        extra = "" if k.startswith(("python", "floor")) else f"   {w - rw:+.3f} / {c - rc:+.3f} s above {ref}"
+        if tree != "this":
+            tw, tc = pt[("this", k)]
+            extra += f"; this/baseline above {ref}: wall {(tw - rw) / (w - rw):.2f}, CPU {(tc - rc) / (c - rc):.2f}"
+        label = k if len(envs) == 1 else f"[{tree}] {k}"
+        print(f"  {label:61s} {w:6.3f} / {c:6.3f}{extra}")
+    for tree, env in envs.items():
+        v, h = (numeric_imports(cmds[k], env) for k in ("wrprofile --version", "wrprofile --help"))
+        print(f"  [{tree}] numeric libraries imported by --version: {', '.join(v) or 'none'}; "
+              f"by --help: {', '.join(h) or 'none'}")
+    result = breakdown(envs, r, out)
+    print(f"breakdown of the contact run in-process, medians of {r} processes: wall / thread CPU [ms]")
+    for tree, (steps, beyond) in result.items():
         for step, (w, c, mods) in steps.items():
             new = f"   (imports {', '.join(mods)})" if mods else ""
-            print(f"  {step:50s} {w * 1e3:7.1f} / {c * 1e3:7.1f}{new}")
-        print("  modules imported beyond the floor: " + ", ".join(f"{k} {v}" for k, v in sorted(beyond.items())))
+            ratio = ""
+            if tree != "this" and step in result["this"][0]:
+                ratio = f"   this/baseline CPU {result['this'][0][step][1] / c:.2f}" if c > 0 else ""
+            label = step if len(envs) == 1 else f"[{tree}] {step}"
+            print(f"  {label:61s} {w * 1e3:7.1f} / {c * 1e3:7.1f}{new}{ratio}")
+        above = sum(c for step, (w, c, _) in steps.items() if not step.startswith("floor"))
+        print(f"  [{tree}] total above the floor imports: {above * 1e3:.1f} ms thread CPU; modules imported "
+              "beyond the floor: " + ", ".join(f"{k} {v}" for k, v in sorted(beyond.items())))
     return 0
 
 

@@ -1,0 +1,122 @@
+"""Start-up of the command line and of a contact run (issue 9 item 4): what is imported, and
+that the shortcuts give what the general paths give."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import pkgutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import wrprofile
+from wrprofile.errors import ProfileError, ProfileFormatError, ProfileKindError
+
+
+def _run_code(code: str) -> str:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+
+
+def test_version_answers_as_argparse_does():
+    from wrprofile.cli import build_parser, main
+
+    fast = io.StringIO()
+    with contextlib.redirect_stdout(fast):
+        assert main(["--version"]) == 0
+    slow = io.StringIO()
+    with contextlib.redirect_stdout(slow), pytest.raises(SystemExit) as exc:
+        build_parser(["--version"]).parse_args(["--version"])
+    assert exc.value.code == 0
+    assert fast.getvalue() == slow.getvalue() == f"wrprofile {wrprofile.__version__}\n"
+
+
+def test_version_imports_no_argparse_parser_machinery():
+    out = _run_code("import sys; from wrprofile.cli import main\nmain(['--version'])\n"
+                    "print('LOADED', sorted(m for m in ('numpy', 'pkgutil', 'inspect', 'difflib', 'typing') "
+                    "if m in sys.modules))")
+    assert out.splitlines()[-1] == "LOADED []"
+
+
+def test_command_modules_are_what_pkgutil_lists():
+    import wrprofile.cli as cli
+
+    listed = sorted(m.name for m in pkgutil.iter_modules(cli.__path__) if not m.name.startswith("_"))
+    assert cli.command_modules() == listed
+    assert "contact" in listed and "_pair" not in listed
+
+
+def test_a_contact_run_on_standard_names_imports_no_reader_shapely_or_pandas(tmp_path):
+    out = tmp_path / "c.csv"
+    code = ("import sys; from wrprofile.cli import main\n"
+            f"assert main(['contact', '--y=-1:1:0.5', '-o', {str(out)!r}]) == 0\n"
+            "mods = ('wrprofile.io', 'wrprofile.convention', 'shapely', 'pandas', 'matplotlib', 'html')\n"
+            "print('LOADED', sorted(m for m in mods if m in sys.modules))")
+    assert _run_code(code).splitlines()[-1] == "LOADED []"
+    assert out.read_text().count("\n") == 6  # header + 5 shifts
+
+
+def test_a_contact_run_on_a_file_still_reads_it(tmp_path, capsys):
+    from wrprofile.cli import main
+    from wrprofile.standards import generated_csv
+
+    wheel = tmp_path / "s1002.csv"
+    wheel.write_text(generated_csv("S1002"))
+    out = tmp_path / "c.csv"
+    assert main(["contact", "--wheel", str(wheel), "--y=-1:1:1", "-o", str(out)]) == 0
+    assert "s1002" in capsys.readouterr().out.lower()
+
+
+@pytest.mark.parametrize("spec, kind, side", [("S1002", "wheel", "left"), ("uic60", "rail", "right"),
+                                              ("60E1", None, None), ("UIC60-21/52", "rail", "left")])
+def test_a_standard_name_loads_as_the_file_loader_gives_it(spec, kind, side):
+    from wrprofile.io import load_profile
+
+    fast = wrprofile.load(spec, kind=kind, side=side)
+    general = load_profile(spec, kind=kind, side=side)
+    assert fast is general  # the cached standard instance
+    fast, general = wrprofile.load(spec, kind=kind, side=side, align=False), \
+        load_profile(spec, kind=kind, side=side, align=False)
+    assert fast.provenance == general.provenance and "not aligned" in fast.provenance.steps[-1]
+    assert np.array_equal(fast.y, general.y) and fast.side == general.side
+
+
+@pytest.mark.parametrize("spec, kind, error", [("S1003", None, ProfileError), ("worn.whl", None, ProfileError),
+                                               ("S1002", "rail", ProfileKindError),
+                                               ("60E1", "axle", ProfileError)])
+def test_a_bad_name_is_the_same_error_from_both_loaders(spec, kind, error):
+    from wrprofile.io import load_profile
+
+    with pytest.raises(error) as fast:
+        wrprofile.load(spec, kind=kind)
+    with pytest.raises(error) as general:
+        load_profile(spec, kind=kind)
+    assert str(fast.value) == str(general.value)
+    assert ("standard profiles: S1002" in str(fast.value)) == (error is ProfileError and kind is None)
+
+
+def test_reading_options_on_a_standard_name_are_still_refused():
+    with pytest.raises(ProfileError, match="reading options apply to files"):
+        wrprofile.load("S1002", smoothing=0.5)
+
+
+def test_shipped_csv_rows_must_hold_two_numbers():
+    from wrprofile.standards import parse_csv
+
+    _, y, z = parse_csv("y_mm,z_mm\n1,2\n\n  \n3,4\n")  # blank lines are skipped, as before
+    assert y.tolist() == [1.0, 3.0] and z.tolist() == [2.0, 4.0]
+    for bad in ("y_mm,z_mm\n1\n2\n", "y_mm,z_mm\n1,2,3\n4,5,6\n", "y_mm,z_mm\n1,2\n3\n"):
+        with pytest.raises(ProfileFormatError, match="two numbers per row"):
+            parse_csv(bad, label="bad.csv")
+    assert parse_csv("y_mm,z_mm\n")[1].size == 0
+
+
+@pytest.mark.parametrize("analytic", [False, True])
+def test_a_loop_is_still_refused_where_y_turns_back(analytic):
+    from wrprofile.profile import Profile
+
+    t = np.linspace(-np.pi, np.pi, 301)  # a trochoid with one loop, y turning back inside it
+    with pytest.raises(ProfileError, match="intersects itself"):
+        Profile("loop", 5 * t - 12 * np.sin(t), 12 * np.cos(t), kind="rail", analytic=analytic)
