@@ -163,8 +163,10 @@ def _chosen_command(argv) -> str | None:
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
-    """The argument parser.  With ``argv``, only the command it names is imported; the
-    others get a placeholder carrying their help line (enough for ``--help``)."""
+    """The argument parser.  With ``argv``, only the command it names is imported, and the
+    others are left out (or, when no known command is named, get a placeholder carrying their
+    help line: enough for ``--help`` and for "did you mean"); each parser costs about 0.5 ms
+    here, mostly argparse's message-catalogue look-ups."""
     from wrprofile import __version__
 
     parser = _Parser(prog="wrprofile", description="Railway wheel-rail profile geometry.")
@@ -174,7 +176,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     chosen = None if argv is None else _chosen_command(argv)
     for name in command_modules():
         if argv is not None and name in COMMANDS and name != chosen:
-            sub.add_parser(name, help=COMMANDS[name], add_help=False)
+            if chosen not in COMMANDS:
+                sub.add_parser(name, help=COMMANDS[name], add_help=False)
             continue
         module = importlib.import_module(f"{__name__}.{name}")
         module.register(sub)
