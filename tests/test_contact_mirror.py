@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 from wrprofile.assembly import Setup
@@ -24,6 +24,10 @@ from wrprofile.standards import standard_profile
 ANTISYMMETRIC = {"y", "delta_r", "roll", "delta_tan_gamma"}
 #: the tolerance of "no penetration" [mm]: 0.2 µm (the issue's missed contacts were 0.7-1.7 µm)
 PENETRATION_TOL = 2e-4
+#: the tolerance of "both wheels touch" [mm]: 2e-6 mm (the lowest of the sampled points refined by
+#: a parabola reads up to 6e-7 mm above the rail on the measured pairs; the unconverged roll it
+#: guards against left a wheel 0.053 mm clear)
+LIFT_TOL = 2e-6
 
 
 def assert_mirror_exact(table):
@@ -61,7 +65,11 @@ def assert_jump_limits(table, setup, roll=True):
     """
     for j in table.jumps:
         if j.bracket == 0:
-            y = np.array([j.y - 1e-9, j.y + 1e-9])
+            # 1e-8 mm either side: the crossing is located to its residual (1e-9 mm of gap)
+            # over the difference of the branches' slopes, 1.6e-9 mm for a tread-to-tread
+            # jump of a measured wheel at 1:20 (a fresh solve 1e-9 mm below it was on the
+            # other branch); Δr changes by less than 1e-8 mm across the probe
+            y = np.array([j.y - 1e-8, j.y + 1e-8])
             t = contact_table(setup, y, roll=roll, refine_jumps=False)
             assert t.delta_r[0] == pytest.approx(j.delta_r_before, abs=1e-6), j
             assert t.delta_r[1] == pytest.approx(j.delta_r_after, abs=1e-6), j
@@ -112,6 +120,12 @@ NO_SHRINK = [Phase.explicit, Phase.reuse, Phase.generate]  # a failing setup is 
 
 @settings(max_examples=6, deadline=None, phases=NO_SHRINK, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(setups)
+# a tread-to-tread jump of the measured wheel at 1:20 located 1.6e-9 mm above the true switch
+# (a random draw that failed the jump limits when they were probed 1e-9 mm from the jump)
+@example(params={"roll": True, "wheel": "measured", "gauge": 1435.307329311966, "flange_back": 1355.6132326208665,
+                 "inclination": "1:20", "half": [2.75, 7.176707727531693, 0.3333333333333333, 1.5, 6.834420443638893,
+                                                 4.911631036864628, 1.4705594652015994, 6.963889927618277,
+                                                 3.550769302956697, 2.00001]})
 def test_mirror_exact_property(mirrored_measured_wheel, params):
     _check_setup(params, mirrored_measured_wheel)
 
@@ -190,6 +204,9 @@ def assert_no_penetration(table):
     clear = np.where(flagged, 0.0, pen)
     assert clear.max() <= PENETRATION_TOL, (table.y[np.argmax(clear)], clear.max())
     assert pen.max() <= CONFORMAL_GAP, (table.y[np.argmax(pen)], pen.max())
+    # and both wheels on their rails: no wheel left standing clear (an unconverged roll)
+    lift = table.lift()
+    assert lift.max() <= LIFT_TOL, (table.y[np.argmax(lift)], lift.max())
 
 
 @pytest.mark.parametrize("wheel", WHEELS)
@@ -203,6 +220,26 @@ def test_no_penetration_on_measured_pairs(shared_data, wheel, rail):
 @pytest.mark.parametrize("rail", RAILS)
 def test_no_penetration_on_measured_pairs_at_0_01_mm(shared_data, wheel, rail):
     assert_no_penetration(_sweep(_pair(shared_data, wheel, rail), 0.01))
+
+
+def test_both_wheels_touch_on_the_default_pair():
+    # S1002 on 60E1 at 1:40 on the CLI's grid: at y = ±6.2 mm the roll iteration used to close
+    # on a jump of f (a point followed by polishing that was not the lowest of its basin)
+    # and left the right wheel 53 µm above its rail, Δr 0.113 mm off
+    for inclination in ("1:40", "1:20"):
+        t = contact_table(Setup.default(inclination=inclination), shift_grid(-10, 10, 0.1))
+        assert t.lift().max() <= LIFT_TOL, (inclination, t.y[np.argmax(t.lift())], t.lift().max())
+        assert t.penetration().max() <= PENETRATION_TOL
+
+
+def test_lift_detects_a_raised_wheelset():
+    t = contact_table(Setup.default(), np.array([-1.0, 0.0, 1.0]))
+    assert t.lift().max() < LIFT_TOL
+    from dataclasses import replace
+
+    raised = replace(t, z_ws=t.z_ws - 0.01)  # z down: the wheelset 10 µm higher
+    assert raised.lift().min() == pytest.approx(0.01, abs=1e-6)
+    assert raised.penetration().max() == 0.0
 
 
 def test_penetration_detects_a_lowered_wheelset():

@@ -79,7 +79,7 @@ JUMP_DETECT = 1.0  # [mm] primary wheel contact moving more than this between sh
 JUMP_CONFIRM = 0.5  # [mm] ... and still more than this across a JUMP_RESOLUTION cell
 JUMP_RESOLUTION = 1e-4  # [mm]
 JUMP_ROLL_TOL = 1e-6  # [mm] |δ_R - δ_L| inside a jump cell (which branch, and Δr to ~1e-7 mm)
-JUMP_SUBDIVISION = 32  # two levels from a 0.1 mm cell to 1e-4 mm (0.1 / 32² = 9.8e-5)
+JUMP_SUBDIVISION = 4  # five levels from a 0.1 mm cell to 1e-4 mm (0.1 / 4⁵ = 9.8e-5), three points per level
 ROLL_TOL = 1e-8  # [mm] |δ_R - δ_L| at convergence (a roll error of ~7e-12 rad)
 POLISH_TOL = 1e-7  # [mm] lateral mismatch (and cross product of unit-ish tangents) of a converged polish
 POLISH_STEP_TOL = 1e-9  # [mm] Newton steps of the polish all below this: converged (the next is ~1e-15 mm)
@@ -538,7 +538,7 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None,
 
 
 def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0, *,
-           roll_tol: float = None, verify: bool = True, fast: bool = True):
+           roll_tol: float = None, verify: bool = True, fast: bool = True, local: bool = True):
     """Both sides for shifts ``y``: roll angle and side states.
 
     Safeguarded Newton on ``f(φ) = δ_R - δ_L`` (decreasing in ``φ`` except on steep
@@ -622,7 +622,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         if np.all(done):
             break
         move = ~done
-        small = np.abs(new[move] - pa[move]) < LOCAL_ROLL_STEP
+        small = (np.abs(new[move] - pa[move]) < LOCAL_ROLL_STEP) & local
         active = active[move]
         phi[active] = new[move]
         rows_local, rows_full = active[small], active[~small]
@@ -657,6 +657,24 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
             phi[rows] = p2
             sl.put(rows, l3)
             sr_.put(rows, r3)
+    # A row whose |f| is still above the tolerance ended on a collapsed bracket: its
+    # polish-only steps followed a point that was not the lowest of its basin (a contact
+    # point migrating fast along a flat basin: S1002 on 60E1 at 1:40, y = ±6.2 mm, where the
+    # right wheel's point moves 10 mm along the profile per 3e-4 rad of roll), so f jumped
+    # along the iteration and regula falsi closed on the jump instead of a root, leaving one
+    # wheel 53 µm above its rail.  Such rows are solved again with a full search of both
+    # profiles at every step: f is then the minimum over the profiles, continuous in φ.
+    if local:
+        unconverged = np.abs(sr_.delta - sl.delta) >= tol_f
+        if unconverged.any():
+            rows = np.flatnonzero(unconverged)
+            b = None if bracket is None else (bracket[0][rows], bracket[1][rows])
+            p2, l2, r2 = _solve(sides, y[rows], True, tolerance, phi[rows], b, depth, roll_tol=roll_tol, verify=False,
+                                fast=fast, local=False)
+            phi[rows] = p2
+            phi_full[rows] = p2
+            sl.put(rows, l2)
+            sr_.put(rows, r2)
     # The polish-only iterations follow the candidates found at the start; if the roll moved
     # far from there, another basin may now be lower.  The coarse grid (error below
     # VERIFY_MARGIN) shows it; such rows are solved again from a full search at their roll.
@@ -940,12 +958,32 @@ class ContactTable(Display):
         state has no penetration beyond the solver's tolerance (about 1e-6 mm where the
         common tangent does not converge in near-conformal contact).
         """
+        return np.maximum(np.max(self._lowest_points(spacing, "penetration"), axis=1), 0.0)
+
+    def lift(self, spacing: float = 0.02) -> np.ndarray:
+        """Largest clearance of a wheel above its rail per shift [mm]: the check that both
+        wheels touch (the counterpart of :meth:`penetration`, on the same points).
+
+        A rigid contact state has each wheel on its rail: the lowest point of each wheel,
+        over the whole profile, at the rail surface (with roll both together; without roll
+        each wheel is lowered onto its rail alone).  A wheel standing clear of its rail
+        means the roll (or the height) did not converge to a contact state.
+        """
+        return np.maximum(np.max(-self._lowest_points(spacing, "lift", refine=True), axis=1), 0.0)
+
+    def _lowest_points(self, spacing: float, what: str, refine: bool = False) -> np.ndarray:
+        """Per shift and side (columns left, right), the largest depth of a wheel point
+        below the rail surface [mm]: > 0 penetration, < 0 the wheel's clearance.
+
+        ``refine``: the largest sampled depth and its two neighbours interpolated by a
+        parabola, so that the sampling (``spacing`` h: a bias of up to h² κ / 8, 9e-6 mm for
+        h = 0.02 mm at a relative curvature of 1/R10 + 1/R13) does not show as clearance."""
         if self.setup is None:
-            raise ContactError("penetration() needs the table's setup")
+            raise ContactError(f"{what}() needs the table's setup")
         sides = (_prepare_side(self.setup, "left"), _prepare_side(self.setup, "right"))
-        out = np.zeros(self.y.size)
+        out = np.full((self.y.size, 2), -np.inf)
         c, s = np.cos(self.roll), np.sin(self.roll)
-        for sd in sides:
+        for col, sd in enumerate(sides):
             lo, hi = sd.sw_tab[0], sd.sw_tab[-1]
             sw = np.linspace(lo, hi, int((hi - lo) / spacing) + 2)
             yw, zw, *_ = sd.wheel.curve_jet(sw)
@@ -967,8 +1005,18 @@ class ContactTable(Display):
                 t = (yt - pyt) / dyt  # one Newton step to the rail point below the wheel point
                 zr = pzt + t * dzt
             pen = np.where(inside & np.isfinite(zr), zt - zr, -np.inf)  # z down: wheel below the rail surface > 0
-            out = np.maximum(out, np.max(pen, axis=1))
-        return np.maximum(out, 0.0)
+            j = np.argmax(pen, axis=1)
+            r = np.arange(pen.shape[0])
+            best = pen[r, j]
+            if refine:
+                jm = np.clip(j, 1, pen.shape[1] - 2)
+                p0, p1, p2 = pen[r, jm - 1], pen[r, jm], pen[r, jm + 1]
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    den = p0 - 2.0 * p1 + p2  # < 0 at a maximum
+                    top = p1 - 0.125 * (p0 - p2) ** 2 / den
+                best = np.where(np.isfinite(top) & (den < 0) & (top >= best), top, best)
+            out[:, col] = best
+        return out
 
     def to_dataframe(self):
         """The table as a pandas DataFrame with unit-suffixed columns (``delta_r_mm``, ...)."""
@@ -1335,7 +1383,7 @@ def _bisect_jumps(sides, roll, tolerance, k, a, b, ua, ub, da, db, pha, phb) -> 
     return jumps
 
 
-def _probe_jumps(sides, roll, tolerance, k, a, b, ua, ub, pha, phb, guess):
+def _probe_jumps(sides, roll, tolerance, k, a, b, ua, ub, pha, phb, guess, guess_phi=None):
     """The subdivision's last cell solved first: around the estimate ``guess`` of each jump.
 
     Where :func:`_cross` has no converged crossing (a branch without a converged common
@@ -1347,6 +1395,11 @@ def _probe_jumps(sides, roll, tolerance, k, a, b, ua, ub, pha, phb, guess):
     from ``ua`` to ``ub``'s side; then the jump is recorded as :func:`_bisect_jumps` would
     (middle of the cell, the Δr of its ends, ``bracket`` its width).  The other cells
     (returned indices) are subdivided.
+
+    ``guess_phi``: the roll of the Newton estimate, where it lies within the cell's range
+    of roll widened by that range: the wheelset touches with three points at the jump,
+    so the roll there is that of both branches, and the solve starts next to its root
+    (the roll interpolated between the cell's ends is off by the jump of the roll).
     """
     n = k.size
     if n == 0:
@@ -1362,6 +1415,11 @@ def _probe_jumps(sides, roll, tolerance, k, a, b, ua, ub, pha, phb, guess):
     pts = np.column_stack((lo[m], hi[m]))
     frac = (pts - a[m, None]) / (b[m] - a[m])[:, None]
     pg = pha[m, None] + (phb[m] - pha[m])[:, None] * frac
+    if roll and guess_phi is not None:
+        gp, lo_p, hi_p = guess_phi[m], np.minimum(pha[m], phb[m]), np.maximum(pha[m], phb[m])
+        wide = hi_p - lo_p
+        near = np.isfinite(gp) & (gp >= lo_p - wide) & (gp <= hi_p + wide)
+        pg = np.where(near[:, None], gp[:, None], pg)
     phm, _, _, qlm, qrm = _evaluate(sides, pts.ravel(), roll, tolerance, pg.ravel(), equilibria=True,
                                     roll_tol=JUMP_ROLL_TOL, lean=True)
     um = np.where(k[m, None] == 0, qlm["wheel_contact_y"].reshape(pts.shape), qrm["wheel_contact_y"].reshape(pts.shape))
@@ -1696,13 +1754,14 @@ def _find_jumps(sides, y, phi, states, ql, qr, roll, tolerance, first_cell: int 
                 split[c], ysplit[c], psplit[c] = True, yv[i], pv[i]
         failed = ~solved & ~split
         if failed.any():
-            fallback.append((k[failed], _take_ends(a_end, failed), _take_ends(b_end, failed), yv[:k.size][failed]))
+            fallback.append((k[failed], _take_ends(a_end, failed), _take_ends(b_end, failed), yv[:k.size][failed],
+                             pv[:k.size][failed]))
         if not split.any():
             k = k[:0]
             break
         sidx = np.flatnonzero(split)
         if _round == JUMP_SPLIT_ROUNDS:
-            fallback.append((k[sidx], _take_ends(a_end, sidx), _take_ends(b_end, sidx), ysplit[sidx]))
+            fallback.append((k[sidx], _take_ends(a_end, sidx), _take_ends(b_end, sidx), ysplit[sidx], psplit[sidx]))
             break
         ym = ysplit[sidx]
         # never exactly at a cell end
@@ -1726,12 +1785,13 @@ def _find_jumps(sides, y, phi, states, ql, qr, roll, tolerance, first_cell: int 
         for f in fallback[1:]:
             ae, be = _cat_ends(ae, f[1]), _cat_ends(be, f[2])
         guess = np.concatenate([f[3] for f in fallback])
+        guess_phi = np.concatenate([f[4] for f in fallback])
         da = ae.r[1] - ae.r[0]
         db = be.r[1] - be.r[0]
         ua = np.where(kf == 0, ae.u[0], ae.u[1])
         ub = np.where(kf == 0, be.u[0], be.u[1])
         ya, yb = ae.y.astype(float), be.y.astype(float)
-        found, rest = _probe_jumps(sides, roll, tolerance, kf, ya, yb, ua, ub, ae.phi, be.phi, guess)
+        found, rest = _probe_jumps(sides, roll, tolerance, kf, ya, yb, ua, ub, ae.phi, be.phi, guess, guess_phi)
         jumps += found
         r = rest
         jumps += _bisect_jumps(sides, roll, tolerance, kf[r], ya[r], yb[r], ua[r], ub[r], da[r], db[r],
