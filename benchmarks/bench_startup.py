@@ -118,17 +118,26 @@ def _run(cmd, env) -> tuple[float, float]:
 
 
 def process_times(cmds: dict, envs: dict, repeat: int) -> dict:
-    """Medians of wall and CPU [s] per (tree, command) over ``repeat`` alternating rounds (after a
-    warm-up); the commands of ``python`` alone run once per round, those of wrprofile once per tree."""
-    jobs = {(tree, k): (c, env) for tree, env in envs.items() for k, c in cmds.items()
-            if tree == next(iter(envs)) or "wrprofile" in k}
+    """Wall and CPU [s] per (tree, command) and round: ``repeat`` rounds after a warm-up, each
+    running every tree's commands in turn (``python -c pass`` and the floor once per tree, right
+    before its commands, so that each wrprofile command has its references in the same round)."""
+    jobs = {(tree, k): (c, env) for tree, env in envs.items() for k, c in cmds.items()}
     for c, env in jobs.values():
         _run(c, env)
     times = {k: [] for k in jobs}
     for _ in range(repeat):
         for k, (c, env) in jobs.items():
             times[k].append(_run(c, env))
-    return {k: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v)) for k, v in times.items()}
+    return times
+
+
+def _median_pair(values) -> tuple[float, float]:
+    return statistics.median(w for w, _ in values), statistics.median(c for _, c in values)
+
+
+def _above(times: dict, key, ref) -> tuple[float, float]:
+    """Median over the rounds of the command's time minus its reference's in the same round."""
+    return _median_pair([(w - rw, c - rc) for (w, c), (rw, rc) in zip(times[key], times[ref])])
 
 
 def breakdown(envs: dict, repeat: int, out: str) -> dict:
@@ -198,17 +207,21 @@ def _measure(args, tmp: str) -> int:
             if args.source else "bytecode cached (as installed)")
     trees = " and ".join(f"{t} = {Path(e['PYTHONPATH'].split(os.pathsep)[0])}" for t, e in envs.items())
     print(f"CLI processes, {mode}; {trees}; medians of {r} alternating rounds: wall / CPU (user + system) [s]")
-    pt = process_times(cmds, envs, r)
-    base = pt[("this", "python -c pass")]
-    floor = pt[("this", "floor: python -c 'import numpy, scipy.interpolate'")]
-    for (tree, k), (w, c) in pt.items():
-        ref = "floor" if "contact" in k else "python -c pass"
-        rw, rc = (floor if ref == "floor" else base)
-        extra = "" if k.startswith(("python", "floor")) else f"   {w - rw:+.3f} / {c - rc:+.3f} s above {ref}"
-        if tree != "this":
-            tw, tc = pt[("this", k)]
-            extra += f"; this/baseline above {ref}: wall {(tw - rw) / (w - rw):.2f}, CPU {(tc - rc) / (c - rc):.2f}"
+    times = process_times(cmds, envs, r)
+    print("  (above: the median over the rounds of the command minus its reference in the same round)")
+    for (tree, k), values in times.items():
+        w, c = _median_pair(values)
         label = k if len(envs) == 1 else f"[{tree}] {k}"
+        extra = ""
+        if "wrprofile" in k:
+            ref = "floor: python -c 'import numpy, scipy.interpolate'" if "contact" in k else "python -c pass"
+            aw, ac = _above(times, (tree, k), (tree, ref))
+            extra = f"   {aw:+.3f} / {ac:+.3f} s above {'the floor' if 'contact' in k else 'python -c pass'}"
+            if tree != "this":
+                tw, tc = _above(times, ("this", k), ("this", ref))
+                extra += f"; this/baseline above it: wall {tw / aw:.2f}, CPU {tc / ac:.2f}" if aw > 0 and ac > 0 else ""
+        elif tree != "this":
+            continue  # the same command as this tree's
         print(f"  {label:61s} {w:6.3f} / {c:6.3f}{extra}")
     for tree, env in envs.items():
         v, h = (numeric_imports(cmds[k], env) for k in ("wrprofile --version", "wrprofile --help"))
