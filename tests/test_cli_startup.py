@@ -120,3 +120,58 @@ def test_a_loop_is_still_refused_where_y_turns_back(analytic):
     t = np.linspace(-np.pi, np.pi, 301)  # a trochoid with one loop, y turning back inside it
     with pytest.raises(ProfileError, match="intersects itself"):
         Profile("loop", 5 * t - 12 * np.sin(t), 12 * np.cos(t), kind="rail", analytic=analytic)
+
+
+def test_the_direction_test_sees_graphs_and_their_rotations():
+    from wrprofile.profile import advances_along_one_direction
+    from wrprofile.standards import standard_profile
+
+    rail = standard_profile("60E1")
+    assert advances_along_one_direction(rail.y, rail.z)
+    for a in (1 / 20, -0.3, 1.2, 3.0):  # a rotated graph is still one
+        c, s = np.cos(a), np.sin(a)
+        assert advances_along_one_direction(c * rail.y - s * rail.z, s * rail.y + c * rail.z)
+    t = np.linspace(-np.pi, np.pi, 301)
+    assert not advances_along_one_direction(5 * t - 12 * np.sin(t), 12 * np.cos(t))  # the loop
+    assert not advances_along_one_direction([0.0, 1.0, 1.0, 0.0], [0.0, 0.0, 1.0, 1.0])  # turns 180° in all
+
+
+def test_inclined_standard_rails_need_no_shapely():
+    code = ("import sys, io, contextlib; from wrprofile.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    assert main(['contact', '--inclination', '1:20', '--y=-1:1:1']) == 0\n"
+            "print('LOADED', 'shapely' in sys.modules)")
+    assert _run_code(code).splitlines()[-1] == "LOADED False"
+
+
+try:
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+except ImportError:  # pragma: no cover - hypothesis is a test dependency
+    given = None
+
+if given is not None:
+    @settings(max_examples=300, deadline=None)
+    @given(st.lists(st.tuples(st.floats(-10, 10), st.floats(-10, 10)), min_size=2, max_size=12),
+           st.floats(0.0, 2 * np.pi))
+    def test_the_direction_test_is_never_wrong_about_a_crossing(points, angle):
+        """Whenever the test says "advances along one direction", shapely finds the polyline simple;
+        and a polyline built to advance along a direction is recognised (whatever its wiggles)."""
+        from shapely import LineString
+
+        from wrprofile.profile import advances_along_one_direction
+
+        p = np.array(points, dtype=float)
+        keep = np.concatenate(([True], np.hypot(*np.diff(p, axis=0).T) > 1e-6))
+        p = p[keep]
+        if len(p) >= 2 and advances_along_one_direction(p[:, 0], p[:, 1]):
+            assert LineString(p).is_simple
+        # along u = (cos a, sin a): increasing steps along u, arbitrary ones across it
+        q = np.array(points, dtype=float)  # at least two points
+        steps = np.abs(q[:, 0]) + 0.1
+        across = q[:, 1]
+        c, s = np.cos(angle), np.sin(angle)
+        along = np.cumsum(steps)
+        y, z = c * along - s * across, s * along + c * across
+        assert advances_along_one_direction(y, z)
+        assert LineString(np.column_stack((y, z))).is_simple

@@ -964,8 +964,8 @@ def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: 
             f"{label}: points run from y={y[0]:.3f} to y={y[-1]:.3f} mm; canonical order is {what} "
             "(increasing y) - reverse the point order or let the reader detect the convention"
         )
-    if np.all(np.diff(y) > 0):
-        return  # a graph over strictly increasing y cannot cross itself (every standard profile: no shapely import)
+    if advances_along_one_direction(y, z):
+        return  # it cannot cross itself (every standard profile, also inclined): no shapely needed
     from shapely import LineString
 
     line = LineString(np.column_stack((y, z)))
@@ -977,6 +977,24 @@ def _validate_points(y: np.ndarray, z: np.ndarray, kind: str, side: str, label: 
         # the polyline is simplified within the noise (Douglas-Peucker); a real loop does not
         if not (tol > 0 and line.simplify(tol, preserve_topology=False).is_simple):
             raise ProfileError(f"{label}: the profile curve intersects itself (a loop in the point list)")
+
+
+def advances_along_one_direction(y, z) -> bool:
+    """Whether the polyline through the points advances strictly along some direction ``u``.
+
+    True when the directions of all its segments lie in one open half-plane, i.e. their angles
+    span less than 180° (the largest gap between the sorted angles, around the circle, exceeds
+    180°): the projection on the bisecting direction ``u`` then increases strictly along the
+    polyline, so two segments never meet except at a shared vertex and the polyline is simple
+    (not self-intersecting) without a geometric intersection test.  A graph over increasing
+    ``y`` (every standard profile) is the case ``u = (1, 0)``; a rotated copy of one (an
+    inclined rail) is the same polyline turned, which the test sees as well.
+    """
+    ang = np.sort(np.arctan2(np.diff(np.asarray(z, dtype=float)), np.diff(np.asarray(y, dtype=float))))
+    if ang.size == 0:
+        return True
+    gaps = np.diff(ang, append=ang[0] + 2.0 * math.pi)
+    return bool(gaps.max() > math.pi + 1e-9)
 
 
 def zigzag_points(y, z) -> np.ndarray:
