@@ -267,3 +267,19 @@ def test_conformal_flag_and_band(shared_data):
     res = conicity_function(tw.delta_r_function(), [1.0, 3.0])
     assert res.conformal.shape == (2,) and res.conformal.any()
     assert JUMP_RESOLUTION == 1e-4
+
+
+def test_secondary_points_do_not_depend_on_the_other_shifts(shared_data):
+    # the candidates of a row are those of a full search at its converged roll, whatever
+    # other shifts share the solve (the roll iteration followed the candidates of its last
+    # full search, and a second point at y = 1.2 mm on the left was found or not by the path)
+    setup = _pair(shared_data, "Car7216_0001r.whl", "60E1")
+    grid = shift_grid(-10, 10, 0.1)
+    every = contact_table(setup, grid, refine_jumps=False)
+    idx = np.arange(0, grid.size, 7)
+    few = contact_table(setup, grid[idx], refine_jumps=False)
+    for side in ("left", "right"):
+        assert np.array_equal(every.side("n_contacts", side)[idx], few.side("n_contacts", side)), side
+        a, b = every.side("secondary_wheel_contact_y", side)[idx], few.side("secondary_wheel_contact_y", side)
+        assert np.array_equal(np.isnan(a), np.isnan(b)), side
+        assert np.nanmax(np.abs(a - b)) < 1e-6, side

@@ -1326,9 +1326,36 @@ def _evaluate(sides, y, roll, tolerance, phi0=None, equilibria: bool = True, rol
         phi, sl, sr = _verify_dense(sides, y, roll, tolerance, phi, sl, sr)
     if lean:
         return phi, sl, sr, _contact_position(sides[0], sl), _contact_position(sides[1], sr)
+    if roll:
+        sl, sr = _final_candidates(sides, y, phi, tolerance, sl, sr)
     ql = _quantities(sides[0], sl, y, phi, tolerance)
     qr = _quantities(sides[1], sr, y, phi, tolerance)
     return phi, sl, sr, ql, qr
+
+
+def _final_candidates(sides, y, phi, tolerance, sl, sr):
+    """Both profiles searched in full at the converged roll: the secondary contact points.
+
+    The roll iteration polishes the candidates of its last full search, made at another
+    roll; those still give the primary contact (checked by :func:`_solve` and
+    :func:`_verify_dense`), but whether another basin lies within the tolerance of it, and
+    where, depended on the path of the iteration (CONTACT's Car7216_0001r.whl on 60E1 at
+    y = 1.2 mm: a second point 0.028 mm above the contact found or not with the same
+    roll).  A full search at the final state gives the candidates of that state alone; it
+    is taken where it finds the same primary contact (to 1e-9 mm of gap).
+    """
+    out = []
+    for sd, st in zip(sides, (sl, sr)):
+        fresh = _solve_side(sd, y, phi, tolerance)
+        same = np.abs(fresh.delta - st.delta) <= 1e-9
+        if same.all():
+            out.append(fresh)
+        else:
+            rows = np.flatnonzero(same)
+            st = st.take(np.arange(y.size))
+            st.put(rows, fresh.take(rows))
+            out.append(st)
+    return out
 
 
 def _contact_position(sd: _Side, st: _SideState) -> dict:
