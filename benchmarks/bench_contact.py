@@ -13,7 +13,10 @@ medians of ``--repeat`` runs, thread CPU time (``time.thread_time``) and wall ti
 * warm (the per-profile lookup tables cached by an earlier call) and cold (the cache
   cleared before each call, so the tables are built inside it);
 * beside the previous implementation (commit 3ca673d, kept as ``benchmarks/_contact_v0.py``)
-  measured alternately in the same process, with the ratio.
+  measured alternately in the same process, with the ratio;
+* with ``--baseline REV``, also beside ``wrprofile/contact.py`` as it was at the git revision
+  ``REV`` (loaded from ``git show`` as a second module, the rest of the package current), for
+  the ratio against an earlier state of this engine in the same run.
 
 Then the CLI as a process: ``wrprofile --version`` and ``wrprofile contact -o out.csv``
 (201 shifts) against the floor ``python -c "import numpy, scipy.interpolate"``, medians
@@ -83,6 +86,22 @@ def call(module, setup, y, cold: bool):
     return run
 
 
+def baseline_module(rev: str):
+    """``wrprofile/contact.py`` at git revision ``rev`` as a module of its own."""
+    import importlib.util
+
+    root = Path(__file__).resolve().parents[1]
+    src = subprocess.run(["git", "-C", str(root), "show", f"{rev}:wrprofile/contact.py"], check=True,
+                         capture_output=True, text=True).stdout
+    tmp = Path(tempfile.mkdtemp()) / f"contact_{rev}.py"
+    tmp.write_text(src)
+    spec = importlib.util.spec_from_file_location(f"_contact_{rev}", tmp)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod  # dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def process_times(repeat: int) -> dict:
     py = sys.executable
     env = dict(os.environ)
@@ -108,20 +127,31 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=9, help="runs per figure (median), default 9")
     ap.add_argument("--no-cli", action="store_true", help="skip the process timings")
+    ap.add_argument("--baseline", metavar="REV", help="also time wrprofile/contact.py of this git revision")
     args = ap.parse_args(argv)
     r = args.repeat
+    base = baseline_module(args.baseline) if args.baseline else None
+    bname = args.baseline[:7] if args.baseline else ""
     grids = {141: np.round(np.arange(-70, 71) * 0.1, 10), 201: new.DEFAULT_SHIFTS}
     print(f"contact_table with roll and jump refinement; medians of {r} alternating runs, one core; "
           "thread CPU / wall [ms]; v0 = commit 3ca673d")
+    extra = f" {bname + ' CPU':>12s} {bname + ' wall':>12s} {bname + '/new':>11s}" if base else ""
     print(f"{'pair':22s} {'shifts':>6s} {'':5s} {'new CPU':>8s} {'new wall':>8s} {'v0 CPU':>8s} {'v0 wall':>8s} "
-          f"{'v0/new CPU':>10s}")
+          f"{'v0/new CPU':>10s}" + extra)
     for name, setup in pairs().items():
         for n, y in grids.items():
             for cold in (False, True):
-                res = measure({"new": call(new, setup, y, cold), "v0": call(v0, setup, y, cold)}, r)
+                fns = {"new": call(new, setup, y, cold), "v0": call(v0, setup, y, cold)}
+                if base:
+                    fns["base"] = call(base, setup, y, cold)
+                res = measure(fns, r)
                 (nc, nw), (oc, ow) = res["new"], res["v0"]
-                print(f"{name:22s} {n:6d} {'cold' if cold else 'warm':5s} {nc * 1e3:8.1f} {nw * 1e3:8.1f} "
-                      f"{oc * 1e3:8.1f} {ow * 1e3:8.1f} {oc / nc:10.2f}", flush=True)
+                line = (f"{name:22s} {n:6d} {'cold' if cold else 'warm':5s} {nc * 1e3:8.1f} {nw * 1e3:8.1f} "
+                        f"{oc * 1e3:8.1f} {ow * 1e3:8.1f} {oc / nc:10.2f}")
+                if base:
+                    bc, bw = res["base"]
+                    line += f" {bc * 1e3:12.1f} {bw * 1e3:12.1f} {bc / nc:11.2f}"
+                print(line, flush=True)
     if not args.no_cli:
         print(f"CLI processes, wall [s], medians of {r} alternating runs:")
         pt = process_times(r)
