@@ -111,6 +111,10 @@ def _check_setup(params, measured, limits: bool = True):
     y = _symmetric_grid(params["half"])
     table = contact_table(setup, y, roll=params["roll"])
     assert_mirror_exact(table)
+    # a valid state on every row: both wheels on their rails, neither inside
+    assert table.lift().max() <= LIFT_TOL, (table.y[np.argmax(table.lift())], table.lift().max())
+    assert table.penetration().max() <= PENETRATION_TOL, (table.y[np.argmax(table.penetration())],
+                                                          table.penetration().max())
     if limits:
         assert_jump_limits(table, setup, params["roll"])
 
