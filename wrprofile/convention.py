@@ -964,7 +964,7 @@ def _plus(spline, c: float):
     from scipy.interpolate import BSpline, CubicSpline
 
     if isinstance(spline, BSpline):  # B-splines form a partition of unity: adding c to the coefficients adds c
-        return BSpline(spline.t, spline.c + c, spline.k, extrapolate=spline.extrapolate)
+        return BSpline.construct_fast(spline.t, spline.c + c, spline.k, extrapolate=spline.extrapolate)
     if isinstance(spline, CubicSpline):  # piecewise polynomial: the constant coefficient of each piece
         coef = spline.c.copy()
         coef[-1] += c

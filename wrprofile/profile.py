@@ -380,9 +380,9 @@ class Profile(Display):
     def _pair(self):
         """``y(s)`` and ``z(s)`` as one two-column spline (same knots, same arithmetic per column), or None."""
         sy, sz, _ = self._splines
-        if type(sy) is BSpline and type(sz) is BSpline and sy.k == sz.k and np.array_equal(sy.t, sz.t) \
-                and sy.c.ndim == sz.c.ndim == 1 and sy.extrapolate == sz.extrapolate:
-            return BSpline(sy.t, np.column_stack((sy.c, sz.c)), sy.k, extrapolate=sy.extrapolate)
+        pair = _spline_pair(sy, sz)
+        if pair is not None:
+            return pair
         if isinstance(sy, CubicSpline) and isinstance(sz, CubicSpline) and np.array_equal(sy.x, sz.x) \
                 and sy.c.ndim == sz.c.ndim == 2 and sy.extrapolate == sz.extrapolate:
             from scipy.interpolate import PPoly
@@ -619,13 +619,26 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
             strength = lam  # make_smoothing_spline does not return the lam that GCV chose
         # distances to the curve: the residuals normal to it (the tangential part moves a point
         # along the curve, which the chord-length parameter follows)
-        ty, tz = sy(s, 1), sz(s, 1)
-        res = np.abs((sz(s) - z) * ty - (sy(s) - y) * tz) / np.hypot(ty, tz)
+        pair = _spline_pair(sy, sz)  # both coordinates in one evaluation (the same numbers per column)
+        if pair is None:
+            ty, tz, py, pz = sy(s, 1), sz(s, 1), sy(s), sz(s)
+        else:
+            (ty, tz), (py, pz) = pair(s, 1).T, pair(s).T
+        res = np.abs((pz - z) * ty - (py - y) * tz) / np.hypot(ty, tz)
         out = sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()), method, strength, knots)
     if len(_FIT_CACHE) >= _FIT_CACHE_SIZE:
         _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
     _FIT_CACHE[key] = out
     return out
+
+
+def _spline_pair(sy, sz):
+    """``y(s)`` and ``z(s)`` B-splines on the same knots as one two-column BSpline (one evaluation gives
+    both, with the same arithmetic per column), or None for other splines."""
+    if type(sy) is BSpline and type(sz) is BSpline and sy.k == sz.k and np.array_equal(sy.t, sz.t) \
+            and sy.c.ndim == sz.c.ndim == 1 and sy.extrapolate == sz.extrapolate:
+        return BSpline.construct_fast(sy.t, np.column_stack((sy.c, sz.c)), sy.k, extrapolate=sy.extrapolate)
+    return None
 
 
 def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
@@ -668,42 +681,54 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
     t = np.concatenate((np.full(4, s[0]), s[2:-2], np.full(4, s[-1])))
     N, j0 = _bspline_rows(t, s)
     n = t.size - 4
-    # the banded normal matrix BᵀB (upper LAPACK storage, 5 rows) and the right-hand sides
+    # the banded normal matrix BᵀB (upper LAPACK storage, 5 rows) and the right-hand sides: each
+    # product of two basis functions summed into its own bins (one bincount for all of them)
+    pairs = [(a, b) for a in range(4) for b in range(a, 4)]
+    offsets = np.arange(len(pairs) + 8)[:, None] * n
+    prods = [N[:, a] * N[:, b] for a, b in pairs] + [N[:, a] * y for a in range(4)] + [N[:, a] * z for a in range(4)]
+    cols = [j0 + b for _, b in pairs] + [j0 + a for a in range(4)] * 2
+    sums = np.bincount((np.stack(cols) + offsets).ravel(), np.stack(prods).ravel(),
+                       minlength=offsets.size * n).reshape(-1, n)
     ab = np.zeros((5, n))
+    for g, (a, b) in enumerate(pairs):
+        ab[4 - (b - a)] += sums[g]
+    rhs = np.zeros((n, 2), order="F")
     for a in range(4):
-        for b in range(a, 4):
-            ab[4 - (b - a)] += np.bincount(j0 + b, N[:, a] * N[:, b], minlength=n)
-    rhs = np.zeros((n, 2))
-    for a in range(4):
-        rhs[:, 0] += np.bincount(j0 + a, N[:, a] * y, minlength=n)
-        rhs[:, 1] += np.bincount(j0 + a, N[:, a] * z, minlength=n)
+        rhs[:, 0] += sums[len(pairs) + a]
+        rhs[:, 1] += sums[len(pairs) + 4 + a]
     pb = _jump_penalty_bands(t)
-    idx = j0[:, None] + np.arange(4)
-    # first-derivative rows (degree 2 on the inner knots) for the normal direction of the curve
+    # the collocation matrix B (point values) and the tangent matrix D (first derivatives: degree-2
+    # rows on the inner knots times the coefficient differences) in LAPACK general band storage,
+    # so that each product with the coefficients is one BLAS dgbmv
     N2, j2 = _bspline_rows(t[1:-1], s, k=2)
-    idx2 = j2[:, None] + np.arange(3)
     dt = 3.0 / (t[4:n + 3] - t[1:n])
+    rows = np.arange(m)[:, None]
+    w2 = N2 * dt[j2[:, None] + np.arange(3)]
+    dcols = np.concatenate((j2[:, None] + np.arange(3), j2[:, None] + np.arange(1, 4)), axis=1)
+    bmat = _GeneralBand(m, n, rows, j0[:, None] + np.arange(4), N)
+    dmat = _GeneralBand(m, n, rows, dcols, np.concatenate((-w2, w2), axis=1))
     scale = float(np.mean(ab[4]) / np.mean(pb[4]))
-    from scipy.linalg import lapack
+    abf, pbf = np.asfortranarray(ab), np.asfortranarray(pb)  # LAPACK's layout: no copy per solve
+    from scipy.linalg import blas, lapack
 
     def solve(L):
         lam = scale * 10.0**L
-        cf, info = lapack.dpbtrf(ab + lam * pb, lower=0)
+        cf, info = lapack.dpbtrf(abf + lam * pbf, lower=0, overwrite_ab=1)
         if info != 0:  # pragma: no cover - BᵀB + λJᵀJ is positive definite
             raise ProfileError(f"smoothing: the banded system is singular (LAPACK info {info})")
         c, _ = lapack.dpbtrs(cf, rhs, lower=0)
-        ry = np.einsum("ij,ij->i", N, c[idx, 0]) - y
-        rz = np.einsum("ij,ij->i", N, c[idx, 1]) - z
-        d = dt[:, None] * np.diff(c, axis=0)
-        ty = np.einsum("ij,ij->i", N2, d[idx2, 0])
-        tz = np.einsum("ij,ij->i", N2, d[idx2, 1])
-        rn = (rz * ty - ry * tz) / np.hypot(ty, tz)
+        cy, cz = c[:, 0], c[:, 1]
+        ry, rz = bmat @ cy - y, bmat @ cz - z
+        ty, tz = dmat @ cy, dmat @ cz
+        h = np.hypot(ty, tz)
+        rn = (rz * ty - ry * tz) / h
         Rn = float(rn @ rn)
         # dRn/dλ with the normals held: dc/dλ = -(BᵀB + λJᵀJ)⁻¹ JᵀJ c, one more banded solve
-        w, _ = lapack.dpbtrs(cf, _band_matvec(pb, c), lower=0)
-        wy = np.einsum("ij,ij->i", N, w[idx, 0])
-        wz = np.einsum("ij,ij->i", N, w[idx, 1])
-        dRn = -2.0 * float(rn @ ((wz * ty - wy * tz) / np.hypot(ty, tz)))
+        pc = np.empty((n, 2), order="F")
+        pc[:, 0] = blas.dsbmv(4, 1.0, pbf, cy)
+        pc[:, 1] = blas.dsbmv(4, 1.0, pbf, cz)
+        w, _ = lapack.dpbtrs(cf, pc, lower=0)
+        dRn = -2.0 * float(rn @ (((bmat @ w[:, 1]) * ty - (bmat @ w[:, 0]) * tz) / h))
         Rn = max(Rn, 1e-300)
         # f = log Rn - log S and df/dlog10(λ) = ln 10 λ Rn'(λ) / Rn
         return c, math.log(Rn) - math.log(target), math.log(10.0) * lam * dRn / Rn
@@ -729,7 +754,9 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
             break
         L = new
         c, f, df = solve(L)
-    return BSpline(t, c[:, 0], 3), BSpline(t, c[:, 1], 3), float(target), float(10.0**L)
+    # construct_fast: the knots and coefficients are valid by construction (no checks, no copies)
+    return (BSpline.construct_fast(t, np.ascontiguousarray(c[:, 0]), 3),
+            BSpline.construct_fast(t, np.ascontiguousarray(c[:, 1]), 3), float(target), float(10.0**L))
 
 
 #: Safety factor τ of the discrepancy principle: the normal residual rms of the noise-level fit is
@@ -742,6 +769,27 @@ DISCREPANCY_TAU = 1.1
 #: Tolerance on ``log Rn - log S`` of the noise-level fit (1 %: the rms residual within 0.5 % of
 #: ``τ σ̂``, far inside the uncertainty of σ̂) [-].
 _NOISE_FIT_RTOL = 1e-2
+
+
+class _GeneralBand:
+    """An ``m x n`` band matrix from its non-zeros ``vals[i, q]`` at ``(rows[i], cols[i, q])``
+    (repeated positions add up), in LAPACK general band storage; ``A @ x`` is one BLAS
+    ``dgbmv`` (internal to :func:`noise_level_fit`)."""
+
+    def __init__(self, m: int, n: int, rows: np.ndarray, cols: np.ndarray, vals: np.ndarray):
+        rows = np.broadcast_to(rows, cols.shape)
+        off = rows - cols
+        self.m, self.n = m, n
+        self.kl, self.ku = max(int(off.max()), 0), max(int(-off.min()), 0)
+        width = self.kl + self.ku + 1
+        flat = (cols * width + self.ku + off).ravel()  # column-major: Fortran order directly
+        self.band = np.bincount(flat, vals.ravel(), minlength=width * n).reshape(n, width).T
+        from scipy.linalg import blas
+
+        self._gbmv = blas.dgbmv
+
+    def __matmul__(self, x: np.ndarray) -> np.ndarray:
+        return self._gbmv(self.m, self.n, self.kl, self.ku, 1.0, self.band, x)
 
 
 def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3):
@@ -787,8 +835,8 @@ def _jump_penalty_bands(t: np.ndarray, k: int = 3) -> np.ndarray:
     width = J.shape[1]
     pb = np.zeros((width, n))
     for d in range(width):
-        for q in range(width - d):
-            pb[width - 1 - d] += np.bincount(rows + q + d, J[:, q] * J[:, q + d], minlength=n)
+        for q in range(width - d):  # row r of J adds J[r, q] J[r, q + d] at column r + q + d: one term per column
+            pb[width - 1 - d, q + d:q + d + rows.size] += J[:, q] * J[:, q + d]
     return pb
 
 
