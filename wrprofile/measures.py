@@ -571,14 +571,16 @@ def _windowed_max_angle(sc: "_Scan", i0: int, i1: int, window: float) -> tuple[f
     """
     ds = float(sc.s[1] - sc.s[0])
     h = max(1, int(round(0.5 * window / ds)))
-    y, z = sc.y, sc.z
-    c = lambda a: np.concatenate(([0.0], np.cumsum(a)))  # noqa: E731
-    cy, cz, cyy, czz, cyz = c(y), c(z), c(y * y), c(z * z), c(y * z)
-    idx = np.arange(max(i0, h), min(i1, y.size - 1 - h) + 1)
+    idx = np.arange(max(i0, h), min(i1, sc.y.size - 1 - h) + 1)
     if idx.size == 0:
         idx = np.arange(i0, i1 + 1)
         h = 0
-    lo, hi = idx - h, idx + h + 1
+    # moving sums over the samples the windows cover only (the flank, not the whole curve)
+    first = int(idx[0]) - h
+    y, z = sc.y[first:int(idx[-1]) + h + 1], sc.z[first:int(idx[-1]) + h + 1]
+    c = lambda a: np.concatenate(([0.0], np.cumsum(a)))  # noqa: E731
+    cy, cz, cyy, czz, cyz = c(y), c(z), c(y * y), c(z * z), c(y * z)
+    lo, hi = idx - h - first, idx + h + 1 - first
     n = (hi - lo).astype(float)
     my, mz = (cy[hi] - cy[lo]) / n, (cz[hi] - cz[lo]) / n
     vyy = (cyy[hi] - cyy[lo]) / n - my * my
