@@ -679,7 +679,9 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
     m = s.size
     target = m * (DISCREPANCY_TAU * noise) ** 2
     t = np.concatenate((np.full(4, s[0]), s[2:-2], np.full(4, s[-1])))
-    N, j0 = _bspline_rows(t, s)
+    # the degree-2 rows on the inner knots (for the tangents) come from the same recurrence
+    N, j0, N2 = _bspline_rows(t, s, with_lower=True)
+    j2 = j0
     n = t.size - 4
     # the banded normal matrix BᵀB (upper LAPACK storage, 5 rows) and the right-hand sides: each
     # product of two basis functions summed into its own bins (one bincount for all of them)
@@ -700,7 +702,6 @@ def noise_level_fit(s: np.ndarray, y: np.ndarray, z: np.ndarray, noise: float):
     # the collocation matrix B (point values) and the tangent matrix D (first derivatives: degree-2
     # rows on the inner knots times the coefficient differences) in LAPACK general band storage,
     # so that each product with the coefficients is one BLAS dgbmv
-    N2, j2 = _bspline_rows(t[1:-1], s, k=2)
     dt = 3.0 / (t[4:n + 3] - t[1:n])
     rows = np.arange(m)[:, None]
     w2 = N2 * dt[j2[:, None] + np.arange(3)]
@@ -792,16 +793,24 @@ class _GeneralBand:
         return self._gbmv(self.m, self.n, self.kl, self.ku, 1.0, self.band, x)
 
 
-def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3):
+def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3, *, with_lower: bool = False):
     """The ``k + 1`` non-zero B-spline values at each ``x`` and the index of the first
-    (Cox-de Boor recurrence; de Boor, *A Practical Guide to Splines*, 1978, ch. X)."""
+    (Cox-de Boor recurrence; de Boor, *A Practical Guide to Splines*, 1978, ch. X).
+
+    ``with_lower``: also the ``k`` non-zero values of degree ``k - 1`` on the inner knots
+    ``t[1:-1]``, the recurrence's step before the last (the same numbers as a second call
+    ``_bspline_rows(t[1:-1], x, k - 1)``, whose first index is the same).
+    """
     n = t.size - k - 1
     j = np.clip(np.searchsorted(t, x, side="right") - 1, k, n - 1)
     N = np.zeros((x.size, k + 1))
     N[:, 0] = 1.0
     left = np.empty((x.size, k + 1))
     right = np.empty((x.size, k + 1))
+    lower = None
     for d in range(1, k + 1):
+        if d == k and with_lower:
+            lower = N[:, :k].copy()
         left[:, d] = x - t[j + 1 - d]
         right[:, d] = t[j + d] - x
         saved = np.zeros(x.size)
@@ -810,7 +819,7 @@ def _bspline_rows(t: np.ndarray, x: np.ndarray, k: int = 3):
             N[:, r] = saved + right[:, r + 1] * tmp
             saved = left[:, d - r] * tmp
         N[:, d] = saved
-    return N, j - k
+    return (N, j - k, lower) if with_lower else (N, j - k)
 
 
 def _jump_penalty_bands(t: np.ndarray, k: int = 3) -> np.ndarray:
