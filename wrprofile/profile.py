@@ -373,7 +373,7 @@ class Profile(Display):
         if both is None:
             sy, sz, _ = self._splines
             return sy(s, nu), sz(s, nu)
-        out = both(s, nu)  # both coordinates in one evaluation: the same numbers, half the cost
+        out = _evaluate(both, s, nu)  # both coordinates in one evaluation: the same numbers, half the cost
         return out[..., 0].copy(), out[..., 1].copy()
 
     @cached_property
@@ -623,13 +623,55 @@ def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic:
         if pair is None:
             ty, tz, py, pz = sy(s, 1), sz(s, 1), sy(s), sz(s)
         else:
-            (ty, tz), (py, pz) = pair(s, 1).T, pair(s).T
+            (ty, tz), (py, pz) = _evaluate(pair, s, 1).T, _evaluate(pair, s, 0).T
         res = np.abs((pz - z) * ty - (py - y) * tz) / np.hypot(ty, tz)
         out = sy, sz, (float(np.sqrt(np.mean(res**2))), float(res.max()), method, strength, knots)
     if len(_FIT_CACHE) >= _FIT_CACHE_SIZE:
         _FIT_CACHE.pop(next(iter(_FIT_CACHE)))
     _FIT_CACHE[key] = out
     return out
+
+
+def _bspline_kernel():
+    """SciPy's C routine behind ``BSpline.__call__`` (``scipy.interpolate._dierckx.evaluate_spline``), or
+    None when this SciPy has no such routine or it does not give ``BSpline.__call__``'s values."""
+    try:
+        from scipy.interpolate import _dierckx
+
+        kernel = _dierckx.evaluate_spline
+        t = np.array([0.0, 0.0, 0.0, 0.0, 0.4, 1.0, 1.0, 1.0, 1.0])
+        c = np.arange(10.0).reshape(5, 2) ** 1.5
+        x = np.array([0.0, 0.1, 0.55, 1.0])
+        spline = BSpline(t, c, 3)
+        for nu in (0, 1, 2):
+            if not (np.array_equal(spline._t, t) and np.array_equal(spline._c, c)
+                    and np.array_equal(kernel(spline._t, spline._c, 3, x, nu, True), spline(x, nu))):
+                return None
+        return kernel
+    except Exception:  # noqa: BLE001 - a private routine: any failure means the public call
+        return None
+
+
+_KERNEL = _bspline_kernel()
+
+
+def _evaluate(spline, s, nu: int = 0) -> np.ndarray:
+    """``spline(s, nu)`` for the curve's splines; a BSpline through SciPy's C routine directly.
+
+    The same routine and arguments as ``BSpline.__call__`` (so the same values, checked at import
+    by :func:`_bspline_kernel`), without the per-call conversions of its array-API layer, which
+    cost more than the evaluation itself at the few points of a root search (a fleet pair makes
+    about 50 such calls).  Any other spline, or a SciPy without the routine, takes the public call.
+    """
+    if _KERNEL is None or type(spline) is not BSpline or spline.extrapolate is not True:
+        return spline(s, nu)
+    # the stored numpy arrays (the public .t and .c pass them through the array-API layer on every access)
+    t, c = getattr(spline, "_t", None), getattr(spline, "_c", None)
+    if not (isinstance(t, np.ndarray) and isinstance(c, np.ndarray) and c.dtype == float and c.flags.c_contiguous):
+        return spline(s, nu)
+    s = np.asarray(s, dtype=float)
+    out = _KERNEL(t, c.reshape(c.shape[0], -1), spline.k, np.ascontiguousarray(s.ravel()), nu, True)
+    return out.reshape(s.shape + c.shape[1:])
 
 
 def _spline_pair(sy, sz):
