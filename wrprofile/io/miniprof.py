@@ -62,8 +62,21 @@ _KNOWN_KEYS = {"columndef", "xypoints", "programname", "programver", "mptypeno",
                "yoffset", "refpoint1", "chars", "date", "time"}
 
 
+#: The last text :func:`looks_like_miniprof` looked at and its answer: the format detection and then the
+#: parser ask about the same text, one after the other (texts up to 4 MB kept; an identity test).
+_LAST_LOOK: list = [None, None]
+
+
 def looks_like_miniprof(text: str) -> str | None:
     """``"old"``, ``"mpt"`` or ``"keyword"`` when the text is a MiniProf file, else None."""
+    if _LAST_LOOK[0] is text:
+        return _LAST_LOOK[1]
+    answer = _looks_like_miniprof(text)
+    _LAST_LOOK[:] = [text, answer] if len(text) <= 4_000_000 else [None, None]
+    return answer
+
+
+def _looks_like_miniprof(text: str) -> str | None:
     lines = text[:65536].splitlines()[:200]  # the head is enough (and fast on a huge file)
     head = [ln.strip() for ln in lines[:3]]
     if any(h.startswith(("MINIPROF", "#MINIWHEELPROF", '"MINIPROF')) for h in head):
