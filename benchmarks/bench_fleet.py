@@ -16,8 +16,10 @@ Reports (medians of ``--repeat`` runs; wall time beside the CPU time of the proc
    setup, contact sweep, Δr, TG - SR, conicity, limits, row assembly - and the projected rate with the
    contact sweep at its measured time and at 20 ms.  ``--worker-profile N``: cProfile inside the
    two local worker processes of a real run, merged.
-3. **Fleet overheads**: interpreter and import start-up (a one-file run), worker-pool start-up, IPC and
-   scheduling per task (tasks that fail at once), and writing per row (``TableSink``).
+3. **Start-up and fleet overheads**: the imports of a fresh interpreter by part (third-party; the project's
+   modules as this environment runs them - ``PYTHONDONTWRITEBYTECODE`` compiles them at every start - and with
+   cached bytecode, as installed), interpreter and import start-up (a one-file run), worker-pool start-up, IPC
+   and scheduling per task (tasks that fail at once), and writing per row (``TableSink``).
 4. **Memory**: peak resident memory of the whole process tree (parent + workers, sampled from /proc)
    for ``--memory`` file counts; the files are empty (each an error row at once), so the run exercises
    the fleet machinery - pairs, tasks, IPC, the table - at full count in seconds; the per-pair
@@ -249,6 +251,33 @@ def overheads(tmp: Path) -> dict:
     return out
 
 
+#: What a fleet process imports before its first pair: the third-party part, then the project's modules.
+_THIRD_PARTY = "import numpy, scipy.interpolate, scipy.optimize, scipy.linalg, shapely"
+_PROJECT = ("import wrprofile.cli, wrprofile.cli.fleet, wrprofile.batch, wrprofile.io, wrprofile.contact, "
+            "wrprofile.conicity, wrprofile.limits, wrprofile.standards")
+
+
+def startup(tmp: Path, repeat: int = 5) -> dict:
+    """Start-up of a fleet process, by part (medians of ``repeat`` fresh interpreters, CPU of the child).
+
+    The project's modules are timed twice: as this environment runs them (``PYTHONDONTWRITEBYTECODE`` set:
+    every start compiles them again) and with their bytecode cached, as in an installed package
+    (``PYTHONPYCACHEPREFIX`` in ``tmp``, warmed by one run first).
+    """
+    code = ("import time; c = time.process_time(); {a}; c1 = time.process_time(); {b}; "
+            "print(c1 - c, time.process_time() - c1)").format(a=_THIRD_PARTY, b=_PROJECT)
+    cached = dict(_env(), PYTHONPYCACHEPREFIX=str(tmp / "pycache"))
+    cached.pop("PYTHONDONTWRITEBYTECODE", None)
+    subprocess.run([sys.executable, "-c", code], env=cached, capture_output=True, check=True)  # warm the cache
+    out = {}
+    for label, env in (("as this environment runs", _env()), ("bytecode cached (installed)", cached)):
+        runs = [tuple(map(float, subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                                                text=True, check=True).stdout.split())) for _ in range(repeat)]
+        out[f"NumPy, SciPy, Shapely imports ({label})"] = statistics.median(r[0] for r in runs)
+        out[f"wrprofile modules ({label})"] = statistics.median(r[1] for r in runs)
+    return out
+
+
 def memory(tmp: Path, counts: list[int]) -> dict:
     out = {}
     for n in counts:
@@ -341,6 +370,9 @@ def main(argv=None) -> None:
                 print(f"  {label:28s} wall {r['wall']:8.2f} s  CPU {r['cpu']:8.2f} s  "
                       f"{a.wheels / r['wall']:7.2f} pairs/s  peak RSS {r['peak'] / 2**20:7.1f} MiB")
             print(f"  speed-up 1 -> 2 workers: {res['--jobs 1']['wall'] / res['--jobs 2']['wall']:.2f}x")
+        print("\n## start-up of a fleet process (CPU of a fresh interpreter, median of 5)")
+        for k, v in startup(tmp).items():
+            print(f"  {k:60s} {v * 1000:9.1f} ms")
         print("\n## fleet overheads")
         for k, v in overheads(tmp).items():
             print(f"  {k:44s} {v * 1000:9.3f} ms")

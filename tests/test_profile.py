@@ -137,3 +137,40 @@ def test_outside_the_band_is_an_error():
 def test_bad_smoothing_value():
     with pytest.raises(ProfileError, match="smoothing"):
         arc(smoothing=-1.0)
+
+
+def test_curve_values_are_the_public_spline_calls():
+    """The direct B-spline evaluation of Profile.curve gives BSpline.__call__'s values, bit for bit."""
+    from scipy.interpolate import CubicSpline
+
+    from wrprofile.profile import _evaluate
+
+    rng = np.random.default_rng(7)
+    t = np.linspace(-0.6, 0.6, 300)
+    p = Profile("noisy", 100 * np.sin(t) + rng.normal(0, 0.003, t.size),
+                100 - 100 * np.cos(t) + rng.normal(0, 0.003, t.size), kind="rail")
+    sy, sz, _ = p._splines
+    total = p.arc_length[-1]
+    for s in (0.37 * total, np.array(0.5 * total), np.linspace(0.0, total, 257),
+              np.linspace(-1.0, total + 1.0, 24).reshape(4, 6)):
+        for nu in (0, 1, 2):
+            y, z = p.curve(s, nu)
+            assert np.shape(y) == np.shape(s)
+            assert np.array_equal(y, sy(s, nu)) and np.array_equal(z, sz(s, nu))
+    # other splines (an analytic profile's interpolating cubic) take the public call
+    cs = CubicSpline(np.arange(5.0), np.arange(5.0) ** 2)
+    assert np.array_equal(_evaluate(cs, np.array([0.5, 2.5]), 1), cs(np.array([0.5, 2.5]), 1))
+
+
+def test_general_band_product_is_the_dense_product():
+    from wrprofile.profile import _GeneralBand
+
+    rng = np.random.default_rng(2)
+    m, n = 40, 37
+    rows = np.arange(m)[:, None]
+    cols = np.clip(np.arange(m)[:, None] - 3 + np.arange(5), 0, n - 1)  # repeated columns at the ends add up
+    vals = rng.normal(size=(m, 5))
+    dense = np.zeros((m, n))
+    np.add.at(dense, (np.broadcast_to(rows, cols.shape), cols), vals)
+    x = rng.normal(size=n)
+    np.testing.assert_allclose(_GeneralBand(m, n, rows, cols, vals) @ x, dense @ x, rtol=1e-13, atol=1e-13)
