@@ -9,6 +9,7 @@ kind and directions (:mod:`wrprofile.convention`), builds the
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -247,9 +248,11 @@ def numeric_block(text: str, min_cols: int = 2) -> np.ndarray | None:
     if counts.size == 0 or counts.min() != counts.max() or counts[0] < min_cols:
         return None
     k = int(counts[0])
-    try:  # Python's float() per field: correctly rounded as numpy's parser, and faster than np.fromstring
-        values = np.array([float(f) for f in text.replace(",", " ").split()])
-    except ValueError:  # a field of number characters that is not a number ("1-2", "e5")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # older numpy: unparsable text ends the conversion early (size check)
+            values = np.fromstring(text.replace(",", " "), dtype=float, sep=" ")
+    except ValueError:  # numpy >= 2: unparsable text is an error
         return None
     if values.size != k * counts.size:
         return None
