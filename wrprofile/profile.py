@@ -891,17 +891,6 @@ def _jump_penalty_bands(t: np.ndarray, k: int = 3) -> np.ndarray:
     return pb
 
 
-def _band_matvec(ab: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Symmetric band matrix (upper LAPACK storage) times ``x`` (columns)."""
-    kd = ab.shape[0] - 1
-    out = ab[kd][:, None] * x
-    for d in range(1, kd + 1):
-        band = ab[kd - d, d:][:, None]
-        out[:-d] += band * x[d:]
-        out[d:] += band * x[:-d]
-    return out
-
-
 def longest_increasing_run(v: np.ndarray) -> slice:
     """The longest stretch of ``v`` that increases strictly (the running band of a curve)."""
     inc = np.diff(v) > 0
