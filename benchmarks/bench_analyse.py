@@ -16,25 +16,22 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import argparse  # noqa: E402
-import statistics  # noqa: E402
+import sys  # noqa: E402
 import tempfile  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import timed  # noqa: E402
+
 
 def measure(fn, repeat: int):
-    fn()  # warm-up (imports, spline and table caches)
-    wall, cpu = [], []
-    for _ in range(repeat):
-        t0, c0 = time.perf_counter(), time.thread_time()
-        fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.thread_time() - c0)
-    return statistics.median(wall), statistics.median(cpu)
+    """Median wall and thread CPU time [s] of ``fn()`` (:func:`_timing.timed`, after one warm-up)."""
+    cpu_ms, wall_ms = timed(fn, repeat)
+    return wall_ms / 1e3, cpu_ms / 1e3
 
 
 def main() -> None:

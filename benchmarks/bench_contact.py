@@ -93,12 +93,13 @@ def baseline_module(rev: str):
     root = Path(__file__).resolve().parents[1]
     src = subprocess.run(["git", "-C", str(root), "show", f"{rev}:wrprofile/contact.py"], check=True,
                          capture_output=True, text=True).stdout
-    tmp = Path(tempfile.mkdtemp()) / f"contact_{rev}.py"
-    tmp.write_text(src)
-    spec = importlib.util.spec_from_file_location(f"_contact_{rev}", tmp)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod  # dataclasses look their module up
-    spec.loader.exec_module(mod)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"contact_{rev}.py"
+        path.write_text(src)
+        spec = importlib.util.spec_from_file_location(f"_contact_{rev}", path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = mod  # dataclasses look their module up
+        spec.loader.exec_module(mod)
     return mod
 
 
