@@ -102,6 +102,10 @@ class FleetOptions:
         plausibility flags always use :data:`wrprofile.limits.EN15313`).
     conicity_limit : float or None
         Largest admissible equivalent conicity at the reference amplitude [-].
+    contact_engine : {"auto", "numpy", "numba"}
+        How the contact search runs in every worker (``docs/contact.md``, "Engines"):
+        ``"auto"`` (default) is the numba-compiled search where numba is installed
+        (``wrprofile[fast]``), several times faster per pair; the numbers are the same.
 
     Without ``r0_left``/``r0_right`` in ``setup`` a wheel's header diameter sets r0
     (:func:`wrprofile.assembly.r0_from_header`), else 460 mm.
@@ -115,6 +119,7 @@ class FleetOptions:
     limits: object = None
     conicity_limit: float | None = None
     rail_position: str = "auto"
+    contact_engine: str = "auto"
 
     def describe(self) -> dict:
         """The options as plain values (the fleet table's metadata; ``--resume`` compares them)."""
@@ -134,6 +139,9 @@ class FleetOptions:
         }
 
     def __post_init__(self):
+        from wrprofile import _engine
+
+        object.__setattr__(self, "contact_engine", _engine.check(self.contact_engine))
         if self.conicity_limit is not None and not (
                 isinstance(self.conicity_limit, (int, float)) and math.isfinite(self.conicity_limit)
                 and self.conicity_limit > 0):
@@ -424,6 +432,13 @@ def analyse_task(task: Task, options: FleetOptions = FleetOptions()) -> list[dic
     The wheel is read once (and smoothed once) for all pairs of the task; each rail is
     read once per process.
     """
+    from wrprofile import _engine
+
+    with _engine.use(options.contact_engine):
+        return _analyse_task(task, options)
+
+
+def _analyse_task(task: Task, options: FleetOptions) -> list[dict]:
     import warnings
 
     rows = []

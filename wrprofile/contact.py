@@ -44,6 +44,7 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
+from wrprofile import _engine
 from wrprofile._display import Display
 from wrprofile.assembly import RailPlacement, Setup, rail_placement
 from wrprofile.deltar import DeltaRFunction
@@ -59,7 +60,12 @@ __all__ = [
     "DEFAULT_TOLERANCE",
     "FLANGE_ANGLE_THRESHOLD",
     "flange_contact_start",
+    "use_engine",
 ]
+
+#: Run the enclosed contact searches with an engine: ``with use_engine("numpy"): ...``
+#: (``"auto"``, ``"numpy"`` or ``"numba"``; docs/contact.md, "Engines").
+use_engine = _engine.use
 
 #: Default lateral shifts: -10 ... 10 mm in 0.1 mm steps [mm].
 DEFAULT_SHIFTS = np.round(np.arange(-100, 101) * 0.1, 10)
@@ -97,6 +103,7 @@ _DENSE = 0.01  # [mm] spacing of the rail lookup table
 _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes points exact)
 _SIDES = ("left", "right")
 _SEED_STRIDE = 20
+LOCAL_COARSE = 2  # coarse points either side of a known candidate searched again
 
 
 # ---------------------------------------------------------------------- geometry per side
@@ -129,6 +136,7 @@ class _Side:
     zr_pad: np.ndarray = None  # zr_tab[:-1] between +inf at both ends (the gap outside the rail is +inf)
     dzr_pad: np.ndarray = None  # dzr_tab[:-1] between zeros
     rjet: tuple = ()  # rail curve as complex cubic pieces in the track frame
+    kt: tuple | None = None  # the same tables for the compiled engine (_kernel_tables), None: numpy
 
 
 
@@ -148,7 +156,7 @@ def _cached(key, build):
     return hit
 
 
-def _prepare_side(setup: Setup, side: str) -> _Side:
+def _prepare_side(setup: Setup, side: str, engine: str = "numpy") -> _Side:
     sign = 1.0 if side == "right" else -1.0
     wheel, rail = setup.wheel(side), setup.rail(side)
     u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse = _cached(("wheel", wheel.content_key),
@@ -163,12 +171,32 @@ def _prepare_side(setup: Setup, side: str) -> _Side:
     rjet = _cached(("rjet", rail.content_key, side, placement),
                    lambda: _jet_table(rail, lambda a, b: placement.direction_to_track(a, b, sign),
                                       lambda a, b: placement.to_track(a, b, sign)))
-    return _Side(side, sign, wheel, rail, placement, e, r0,
-                 u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse, yr, zr, sr,
-                 bool(wheel.analytic and rail.analytic),
-                 float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0), wjet=wjet, rjet=rjet,
-                 zr_pad=np.concatenate(([np.inf], zr[:-1], [np.inf])),
-                 dzr_pad=np.concatenate(([0.0], np.diff(zr), [0.0])))
+    sd = _Side(side, sign, wheel, rail, placement, e, r0,
+               u_tab, zw_tab, sw_tab, u_coarse, zw_coarse, s_coarse, yr, zr, sr,
+               bool(wheel.analytic and rail.analytic),
+               float(sr.min()), float(sr.max()), np.append(np.diff(zr), 0.0), wjet=wjet, rjet=rjet,
+               zr_pad=np.concatenate(([np.inf], zr[:-1], [np.inf])),
+               dzr_pad=np.concatenate(([0.0], np.diff(zr), [0.0])))
+    if engine == "numba":
+        sd = replace(sd, kt=_kernel_tables(sd))
+    return sd
+
+
+#: Parameters of the compiled kernels (wrprofile._kernels), in the order they index them.
+_KERNEL_PARAMS = np.array([COARSE_MARGIN, MERGE_DISTANCE, COARSE_STEP, FINE_STEP, round(FINE_REACH / FINE_STEP),
+                           POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN])
+
+
+def _kernel_tables(sd: _Side) -> tuple:
+    """The side's tables in the order the compiled kernels index them (wrprofile._kernels)."""
+    f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+    wx, wi, wK = sd.wjet
+    rx, ri, rK = sd.rjet
+    return (float(sd.sign), float(sd.e), float(sd.r0), float(_DENSE), float(sd.wheel.arc_length[-1]),
+            float(sd.rail.arc_length[-1]), float(sd.coarse_step), float(sd.sr_lo),
+            f(sd.u_coarse), f(sd.zw_coarse), f(sd.s_coarse), f(sd.sw_tab), f(sd.u_tab), f(sd.zw_tab),
+            f(sd.yr_tab), f(sd.sr_tab), f(sd.zr_pad), f(sd.dzr_pad),
+            f(wx), f(wi), np.ascontiguousarray(wK), f(rx), f(ri), np.ascontiguousarray(rK), float(sd.sr_hi))
 
 
 def _jet_table(profile, linear, affine):
@@ -249,6 +277,14 @@ def _gap(sd: _Side, u, zw, y, c, s):
     ``y``, ``c``, ``s`` broadcast against ``u``: shift and cos/sin of the roll angle.
     The wheelset centre is at ``z = 0``; +inf where there is no rail below the point.
     """
+    if sd.kt is not None:
+        from wrprofile import _kernels
+
+        arrays = [np.asarray(a, dtype=float) for a in (u, zw, y, c, s)]
+        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        two = [np.broadcast_to(a, shape) for a in arrays]
+        two = [a.reshape(1, -1) if a.ndim < 2 else a.reshape(-1, shape[-1]) for a in two]
+        return _kernels.gaps(sd.kt, *two).reshape(shape)
     Y = sd.sign * (sd.e + u)
     Z = sd.r0 + zw
     x = (sd.sign * (y + Y * c - Z * s) - sd.yr_tab[0]) * (1.0 / _DENSE)
@@ -419,6 +455,12 @@ def _polish(sd: _Side, sw, sr, y, c, s, iterations):
     Written in complex numbers ``y + i z``: the roll is a multiplication by
     ``cos φ + i sin φ`` and the cross product ``a_y b_z - a_z b_y`` is ``Im(conj(a) b)``.
     """
+    if sd.kt is not None:
+        from wrprofile import _kernels
+
+        sw, sr, g, wy, wz, ty, tz, conv = _kernels.polish(
+            sd.kt, _KERNEL_PARAMS, *_flat_broadcast(sw, sr, y, c, s), iterations)
+        return sw, sr, g, (wy, wz, ty, tz), conv
     sw_max, sr_max = sd.wheel.arc_length[-1], sd.rail.arc_length[-1]
     lim = 2 * COARSE_STEP
     rot = c + 1j * s
@@ -465,7 +507,6 @@ class _SideState:
             getattr(self, f.name)[rows] = getattr(other, f.name)
 
 
-LOCAL_COARSE = 2  # coarse points either side of a known candidate searched again
 
 
 def _local_coarse(sd: _Side, sw, y, c, s) -> np.ndarray:
@@ -488,6 +529,10 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None,
     polished (the local search only where that does not converge), as for exact
     definitions, which have one stationary point per basin.
     """
+    if research is None:
+        research = not sd.analytic
+    if sd.kt is not None:
+        return _solve_side_compiled(sd, y, phi, tolerance, prev, research)
     c, s = np.cos(phi), np.sin(phi)
     if prev is None:
         idx, keep = _candidates(sd, y, c, s, tolerance)
@@ -496,8 +541,6 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None,
     else:
         keep = prev.keep
         rk, ck = np.nonzero(keep)
-    if research is None:
-        research = not sd.analytic
     if prev is not None and not research:
         # exact definitions have one stationary point per basin: polishing the previous
         # point is enough (and keeps the S1002/60E1 sweep fast)
@@ -535,6 +578,36 @@ def _solve_side(sd: _Side, y, phi, tolerance, prev: _SideState | None = None,
     edge = (swp <= sd.sw_tab[0] + EDGE_MARGIN) | (swp >= sd.sw_tab[-1] - EDGE_MARGIN)
     edge |= (srp <= sd.sr_lo + EDGE_MARGIN) | (srp >= sd.sr_hi - EDGE_MARGIN)
     return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
+
+
+def _flat_broadcast(*arrays):
+    """The arrays broadcast against each other, as contiguous 1-D float arrays (kernel arguments)."""
+    arrays = [np.asarray(a, dtype=float) for a in arrays]
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    return [np.ascontiguousarray(np.broadcast_to(a, shape)).ravel() for a in arrays]
+
+
+def _solve_side_compiled(sd: _Side, y, phi, tolerance, prev, research) -> _SideState:
+    """:func:`_solve_side` by the compiled kernel (``wrprofile._kernels.solve_side``)."""
+    from wrprofile import _kernels
+
+    y = np.ascontiguousarray(y, dtype=float)
+    phi = np.ascontiguousarray(np.broadcast_to(phi, y.shape), dtype=float)
+    if prev is None:
+        mode, psw, psr, pkeep = 0, _NO_PREV[0], _NO_PREV[0], _NO_PREV[1]
+    else:
+        mode, psw, psr, pkeep = (1 if research else 2), prev.sw, prev.sr, prev.keep
+    delta, ddelta, sw, sr, keep, gap, prim, edge, bad = _kernels.solve_side(
+        sd.kt, _KERNEL_PARAMS, y, phi, float(tolerance), psw, psr, pkeep, mode)
+    if bad >= 0:
+        raise NoContactError(
+            f"{sd.name} wheel {sd.wheel.label} and rail {sd.rail.label} never touch at shift y = {y[bad]:.4f} mm: "
+            "no rail lies below the wheel; check the gauge, flange-back spacing and rail origin offset"
+        )
+    return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
+
+
+_NO_PREV = (np.zeros((1, MAX_CANDIDATES)), np.zeros((1, MAX_CANDIDATES), dtype=bool))
 
 
 def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int = 0, *,
@@ -1174,7 +1247,8 @@ def _dense_side(sd: _Side) -> _Side:
         uc, zc = sd.wheel.curve(sc)
         return uc, zc, sc
     uc, zc, sc = _cached(("dense", sd.wheel.content_key), build)
-    return replace(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP)
+    dense = replace(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP)
+    return dense if sd.kt is None else replace(dense, kt=_kernel_tables(dense))
 
 
 def _verify_dense(sides, y, roll, tolerance, phi, sl, sr):
@@ -1234,6 +1308,11 @@ ROLL_SCAN = np.linspace(-0.008, 0.008, 65)
 
 def _coarse_delta(sd: _Side, y, phi) -> np.ndarray:
     """Minimum coarse-grid gap per row (wheelset centre at z = 0) [mm]: for scanning only."""
+    if sd.kt is not None:
+        from wrprofile import _kernels
+
+        return _kernels.coarse_delta(sd.kt, np.ascontiguousarray(y, dtype=float),
+                                     np.ascontiguousarray(np.broadcast_to(phi, np.shape(y)), dtype=float))
     c, s = np.cos(phi), np.sin(phi)
     sl = _coarse_slice(sd, y, c, s)
     g = _gap(sd, sd.u_coarse[None, sl], sd.zw_coarse[None, sl], y[:, None], c[:, None], s[:, None])
@@ -2030,7 +2109,8 @@ def _has_contact(sd: _Side, y) -> bool:
 
 
 def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float = DEFAULT_TOLERANCE,
-                  refine_jumps: bool = True, min_jump_step: float | None = None) -> ContactTable:
+                  refine_jumps: bool = True, min_jump_step: float | None = None,
+                  engine: str | None = None) -> ContactTable:
     """Contact points of a wheelset on a track for every lateral shift.
 
     Parameters
@@ -2055,6 +2135,11 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
         ``JUMP_NOISE_FACTOR`` times the estimated measurement noise of the jumping wheel
         plus its rail (``Profile.noise_mm``; 0 for analytic and standard profiles, so
         nothing is merged there); ``0`` keeps every jump.
+    engine : {"auto", "numpy", "numba"}, optional
+        How the one-side search runs (``wrprofile._engine.resolve``): numpy arrays over all
+        shifts, or the same steps compiled by numba (``pip install wrprofile[fast]``),
+        several times faster per pair once compiled.  Default: the environment variable
+        ``WRPROFILE_CONTACT_ENGINE``, else ``"auto"`` (numba where installed).
 
     Returns
     -------
@@ -2081,7 +2166,8 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
         raise ContactError("the lateral shifts must be strictly increasing")
     if not (np.isfinite(tolerance) and tolerance >= 0):
         raise ContactError(f"the multiple-contact tolerance must be >= 0 mm, got {float(tolerance)!r}")
-    sides = (_prepare_side(setup, "left"), _prepare_side(setup, "right"))
+    eng = _engine.resolve(engine)
+    sides = (_prepare_side(setup, "left", eng), _prepare_side(setup, "right", eng))
     try:
         phi, sl, sr, ql, qr = _evaluate_grid(sides, y, roll, tolerance)
     except NoContactError as exc:

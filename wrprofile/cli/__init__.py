@@ -222,7 +222,13 @@ def _main(argv: list[str] | None) -> int:
     quiet = getattr(args, "quiet_stdout", False) and not getattr(args, "json", False) \
         and getattr(args, "output", None) != "-"
     try:
-        with contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
+        from wrprofile import _engine
+
+        # one pair: numpy (importing numba costs more than it saves); fleets: numba where installed
+        engine = getattr(args, "contact_engine", None) or os.environ.get("WRPROFILE_CONTACT_ENGINE") \
+            or getattr(args, "contact_engine_default", "numpy")
+        with _engine.use(engine), \
+                contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
             return int(args.func(args) or 0)
     except WrProfileError as exc:
         print(f"wrprofile: error: {exc}", file=sys.stderr)

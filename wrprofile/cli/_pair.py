@@ -77,11 +77,22 @@ def add_pair_arguments(parser: argparse.ArgumentParser, *, shifts: bool = True) 
     g.add_argument("--r0-right", type=float, help="nominal rolling radius of the right wheel [mm]")
     g.add_argument("--no-roll", action="store_true",
                    help="no wheelset roll: each wheel lowered onto its rail (EN 15302:2008 tables)")
+    add_engine_argument(g)
     g.add_argument("--tolerance", type=float, default=0.01,
                    help="gap tolerance for multiple contact points [mm] (default 0.01)")
     if shifts:
         g.add_argument("--y", default="-10:10:0.1", metavar="START:STOP:STEP",
                        help="lateral shifts of the wheelset [mm] (default -10:10:0.1); write --y=-5:5:0.1")
+
+
+def add_engine_argument(group, default: str = "numpy") -> None:
+    """``--contact-engine``: numpy or the numba-compiled contact search (docs/contact.md, "Engines")."""
+    from wrprofile._engine import ENGINES
+
+    group.add_argument("--contact-engine", choices=ENGINES, default=None, metavar="{" + ",".join(ENGINES) + "}",
+                       help=f"how the contact search runs: numpy, or compiled by numba (wrprofile[fast]; "
+                            f"about 0.7 s to import, faster per pair); auto = numba where installed "
+                            f"(default {default}, or WRPROFILE_CONTACT_ENGINE)")
 
 
 def _smoothing_arg(text: str):

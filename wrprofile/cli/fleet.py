@@ -8,7 +8,7 @@ import os
 import sys
 
 from wrprofile.assembly import DEFAULTS
-from wrprofile.cli._pair import _smoothing_arg, inclination_from_args, parse_range, rail_position_from_args
+from wrprofile.cli._pair import _smoothing_arg, add_engine_argument, inclination_from_args, parse_range, rail_position_from_args
 from wrprofile.errors import SetupError
 
 EXIT_INTERRUPTED = {2: 130, 15: 143}  # 128 + signal number (SIGINT, SIGTERM)
@@ -64,7 +64,8 @@ def register(sub) -> None:
     p.add_argument("--progress", action="store_true", help="show a progress bar on stderr (tqdm; default on a terminal)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the rows as JSON (holds them all in memory)")
-    p.set_defaults(func=run)
+    add_engine_argument(p, default="auto")
+    p.set_defaults(func=run, contact_engine_default="auto")
 
 
 def _options(args):
@@ -92,7 +93,8 @@ def _options(args):
     return FleetOptions(rail=rails[0], setup=setup, shifts=(float(y[0]), float(y[-1]), step), roll=not args.no_roll,
                         smoothing=args.smoothing, rail_position=rail_position_from_args(args),
                         limits=limit_set(args.limits) if args.limits else None,
-                        conicity_limit=args.conicity_limit), rails
+                        conicity_limit=args.conicity_limit,
+                        contact_engine=args.contact_engine or os.environ.get("WRPROFILE_CONTACT_ENGINE") or "auto"), rails
 
 
 def _check_pairs_up_front(options, rails) -> None:

@@ -1,0 +1,131 @@
+"""The two contact engines (numpy, numba-compiled) give the same tables; choosing one.
+
+``docs/contact.md``, "Engines".  The rest of the suite runs with the default engine
+("auto": numba where installed), so these tests are where the numpy engine's tables are
+checked against it, pair by pair and column by column.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wrprofile import _engine
+from wrprofile.assembly import Setup
+from wrprofile.cli import main
+from wrprofile.contact import contact_table, use_engine
+from wrprofile.errors import SetupError
+from wrprofile.io import read_profile
+from wrprofile.standards import standard_profile
+
+numba = pytest.importorskip("numba", reason="the compiled engine needs numba (pip install 'wrprofile[fast]')")
+
+#: positions, Δr, roll [mm, rad]: the engines differ by rounding only (~1e-12)
+ABS = 1e-8
+#: radii of curvature: near-flat points have radii of 1e5 mm and more
+REL = 1e-7
+
+
+def assert_same_tables(a, b):
+    assert a.columns == b.columns
+    ca, cb = a.column_arrays(), b.column_arrays()
+    for name in ca:
+        x, z = np.asarray(ca[name]), np.asarray(cb[name])
+        if x.dtype.kind != "f":
+            np.testing.assert_array_equal(x, z, err_msg=name)
+            continue
+        finite = np.isfinite(x)
+        np.testing.assert_array_equal(finite, np.isfinite(z), err_msg=name)
+        tol = ABS + REL * np.abs(x[finite]) if "radius" in name else ABS
+        assert np.all(np.abs(x[finite] - z[finite]) <= tol), (name, np.max(np.abs(x[finite] - z[finite])))
+    assert len(a.jumps) == len(b.jumps)
+    for p, q in zip(a.jumps, b.jumps):
+        assert (p.side, p.also) == (q.side, q.also)
+        for f in ("y", "wheel_y_before", "wheel_y_after", "delta_r_before", "delta_r_after", "bracket"):
+            assert abs(getattr(p, f) - getattr(q, f)) <= ABS, (f, p, q)
+
+
+def _pairs(shared_data=None):
+    out = {"S1002/60E1 1:40": Setup.default(),
+           "S1002/60E1 1:20": Setup.from_profiles("S1002", "60E1", inclination="1:20")}
+    if shared_data is not None:
+        c = shared_data / "contact"
+        out["Manchester"] = Setup.from_profiles(read_profile(c / "MBench_S1002_v3.prw"),
+                                                read_profile(c / "MBench_UIC60_v3.prr"), inclination="inclined",
+                                                gauge=1435.0, flange_back=1360.0)
+        out["Car7216/60E1"] = Setup.from_profiles(read_profile(c / "Car7216_0001r.whl"), standard_profile("60E1"))
+        out["Car7216/HR"] = Setup.from_profiles(read_profile(c / "Car7216_0001r.whl"), read_profile(c / "avg_HR.BAN"))
+    return out
+
+
+@pytest.mark.parametrize("name", ["S1002/60E1 1:40", "S1002/60E1 1:20"])
+@pytest.mark.parametrize("roll", [True, False])
+def test_engines_agree_on_the_standard_pair(name, roll):
+    setup = _pairs()[name]
+    assert_same_tables(contact_table(setup, roll=roll, engine="numpy"), contact_table(setup, roll=roll, engine="numba"))
+
+
+@pytest.mark.parametrize("name", ["Manchester", "Car7216/60E1", "Car7216/HR"])
+def test_engines_agree_on_measured_pairs(shared_data, name):
+    setup = _pairs(shared_data)[name]
+    y = np.round(np.arange(-70, 71) * 0.1, 10)
+    assert_same_tables(contact_table(setup, y, engine="numpy"), contact_table(setup, y, engine="numba"))
+
+
+def test_engines_agree_on_an_asymmetric_grid(shared_data):
+    # no mirror shortcut: both halves solved
+    setup = _pairs(shared_data)["Car7216/60E1"]
+    y = np.linspace(-6.03, 7.11, 97)
+    assert_same_tables(contact_table(setup, y, engine="numpy"), contact_table(setup, y, engine="numba"))
+
+
+def test_the_numpy_engine_is_mirror_exact():
+    from test_contact_mirror import assert_mirror_exact
+
+    with use_engine("numpy"):
+        table = contact_table(Setup.from_profiles("S1002", "60E1", inclination="1:20"))
+    assert_mirror_exact(table)
+
+
+def test_kernel_interpolation_is_numpys():
+    from wrprofile import _kernels
+
+    rng = np.random.default_rng(3)
+    xp = np.cumsum(rng.uniform(0.001, 0.1, 500))
+    fp = rng.normal(size=500)
+    xs = np.concatenate((rng.uniform(xp[0] - 1, xp[-1] + 1, 2000), xp, [xp[0], xp[-1]]))
+    got = np.array([_kernels._interp(x, xp, fp) for x in xs])
+    np.testing.assert_array_equal(got, np.interp(xs, xp, fp))  # bit for bit
+
+
+def test_engine_choice(monkeypatch):
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    assert _engine.resolve() == "numba"  # auto, numba installed
+    assert _engine.resolve("numpy") == "numpy"
+    with use_engine("numpy"):
+        assert _engine.resolve() == "numpy"
+        assert _engine.resolve("numba") == "numba"  # the argument wins
+    monkeypatch.setenv("WRPROFILE_CONTACT_ENGINE", "numpy")
+    assert _engine.resolve() == "numpy"
+    with use_engine("numba"):
+        assert _engine.resolve() == "numba"  # the context wins over the environment
+    monkeypatch.setenv("WRPROFILE_CONTACT_ENGINE", "fortran")
+    with pytest.raises(SetupError, match="unknown contact engine 'fortran'.*auto, numpy, numba"):
+        _engine.resolve()
+    monkeypatch.setattr(_engine, "have_numba", lambda: False)
+    assert _engine.resolve("auto") == "numpy"
+    with pytest.raises(SetupError, match=r"pip install 'wrprofile\[fast\]'"):
+        contact_table(Setup.default(), engine="numba")
+
+
+def test_cli_engine_option(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    assert main(["contact", "--y", "-3:3:0.5", "-o", str(a)]) == 0
+    assert main(["contact", "--y", "-3:3:0.5", "--contact-engine", "numba", "-o", str(b)]) == 0
+    assert a.read_text() == b.read_text()  # the CSV carries 10 significant digits
+    monkeypatch.setenv("WRPROFILE_CONTACT_ENGINE", "fortran")
+    capsys.readouterr()
+    assert main(["contact", "--y", "-1:1:0.5", "-o", str(a)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown contact engine 'fortran'" in err[0], err

@@ -1,0 +1,74 @@
+"""Which engine runs the contact search: numpy or the numba-compiled kernels.
+
+Pure Python (no numpy), so that the command line can choose before anything numeric is
+imported.  Order of precedence: the ``engine=`` argument of
+:func:`wrprofile.contact.contact_table`, then :func:`use` (a context, e.g. the CLI's
+``--contact-engine``), then the environment variable ``WRPROFILE_CONTACT_ENGINE``, then ``"auto"``
+(numba where it is installed, ``pip install wrprofile[fast]``).  ``docs/contact.md``,
+"Engines", says what each costs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+import importlib.util
+import os
+
+from wrprofile.errors import SetupError
+
+#: The engine names: ``auto`` (numba where installed), ``numpy``, ``numba``.
+ENGINES = ("auto", "numpy", "numba")
+
+_CHOSEN: contextvars.ContextVar[str | None] = contextvars.ContextVar("wrprofile_engine", default=None)
+
+
+def check(name) -> str:
+    """The engine name, checked (``SetupError`` naming the choices)."""
+    key = str(name).strip().lower()
+    if key not in ENGINES:
+        raise SetupError(f"unknown contact engine {name!r} (--contact-engine, engine= or "
+                         f"WRPROFILE_CONTACT_ENGINE): use one of " + ", ".join(ENGINES))
+    return key
+
+
+def have_numba() -> bool:
+    """Whether numba can be imported (without importing it)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+@contextlib.contextmanager
+def use(name):
+    """Run the enclosed contact searches with the engine ``name`` (``None``: no change)."""
+    token = _CHOSEN.set(check(name)) if name is not None else None
+    try:
+        yield
+    finally:
+        if token is not None:
+            _CHOSEN.reset(token)
+
+
+def resolve(name=None) -> str:
+    """``"numpy"`` or ``"numba"``: the engine that runs.
+
+    Parameters
+    ----------
+    name : {"auto", "numpy", "numba"}, optional
+        ``None``: the one set by :func:`use`, else ``WRPROFILE_CONTACT_ENGINE``, else ``"auto"``.
+
+    Raises
+    ------
+    SetupError
+        An unknown name, or ``"numba"`` where numba is not installed.
+    """
+    if name is None:
+        name = _CHOSEN.get() or os.environ.get("WRPROFILE_CONTACT_ENGINE") or "auto"
+    key = check(name)
+    if key == "numpy":
+        return key
+    if have_numba():
+        return "numba"
+    if key == "numba":
+        raise SetupError("the numba contact engine needs numba: pip install 'wrprofile[fast]' "
+                         "(or use --contact-engine numpy)")
+    return "numpy"

@@ -1,0 +1,408 @@
+"""Compiled one-side contact search (numba), the optional fast engine of ``wrprofile.contact``.
+
+The functions here are the loops of :func:`wrprofile.contact._solve_side` and
+:func:`wrprofile.contact._polish` written per row and compiled by numba (``pip install
+wrprofile[fast]``).  They repeat the numpy implementation step for step — the same
+coarse grid, local minima, basin merging, fine grid and parabola, the same Newton steps
+on the same cubic pieces, the same interpolation (``np.interp``) — so both engines give
+the same numbers (``tests/test_kernels.py`` compares them to 1e-9 mm; in practice they
+agree to the last bits).  What changes is the cost: the numpy engine makes one pass over
+all rows per array operation (a few microseconds each, about 2 ms per one-side search
+whatever the row count), this one runs each row's search and polish in one loop.
+
+Which engine runs is chosen in :mod:`wrprofile.contact` (``engine=`` /
+``WRPROFILE_ENGINE``, ``docs/contact.md`` "Engines").  Nothing here is imported unless the
+compiled engine is asked for: importing numba costs about 0.5 s.
+
+Sources: the method is that of ``wrprofile.contact`` (``docs/contact.md`` §2); nothing
+here is a new formula.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# the constants of wrprofile.contact (passed in, not imported, so that contact.py stays the
+# one place they are set; see _side_tables)
+_OPTS = dict(cache=True, error_model="numpy", nogil=True)
+
+
+@njit(**_OPTS)
+def _piece(inner, s):
+    """``np.searchsorted(inner, s, side="right")`` for a scalar ``s``."""
+    lo, hi = 0, inner.size
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if s < inner[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(**_OPTS)
+def _find(x, xp):
+    """The index ``j`` of ``np.interp``: -1 left of ``xp``, ``xp.size`` right of it, else
+    ``xp[j] <= x < xp[j + 1]`` (``xp.size - 1`` at the last point)."""
+    n = xp.size
+    if x < xp[0]:
+        return -1
+    if x > xp[n - 1]:
+        return n
+    if x == xp[n - 1]:
+        return n - 1
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if x < xp[mid]:
+            hi = mid
+        else:
+            lo = mid
+    return lo
+
+
+@njit(**_OPTS)
+def _at(j, x, xp, fp):
+    """``np.interp(x, xp, fp)`` at the index ``j = _find(x, xp)`` (numpy's formula, NaN
+    fallbacks included; numba's own ``np.interp`` costs 3.5 times more per scalar)."""
+    if j < 0:
+        return fp[0]
+    if j >= xp.size - 1:
+        return fp[xp.size - 1]
+    if xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (x - xp[j]) + fp[j]
+    if np.isnan(r):
+        r = slope * (x - xp[j + 1]) + fp[j + 1]
+        if np.isnan(r) and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
+@njit(**_OPTS)
+def _interp(x, xp, fp):
+    return _at(_find(x, xp), x, xp, fp)
+
+
+@njit(**_OPTS)
+def _jet(x, inner, K, s):
+    """Point, tangent and second derivative at arc length ``s`` (``contact._jet``)."""
+    i = _piece(inner, s)
+    t = s - x[i]
+    v = ((K[i, 0] * t + K[i, 1]) * t + K[i, 2]) * t + K[i, 3]
+    d1 = (K[i, 4] * t + K[i, 5]) * t + K[i, 6]
+    d2 = K[i, 7] * t + K[i, 8]
+    return v, d1, d2
+
+
+@njit(**_OPTS)
+def _clip(a, lo, hi):
+    return min(max(a, lo), hi)
+
+
+@njit(**_OPTS)
+def _gap(T, u, zw, y, c, s):
+    """Vertical gap at one wheel point (``contact._gap``) [mm]."""
+    sign, e, r0, dense = T[0], T[1], T[2], T[3]
+    yr_tab, zr_pad, dzr_pad = T[14], T[16], T[17]
+    Y = sign * (e + u)
+    Z = r0 + zw
+    x = (sign * (y + Y * c - Z * s) - yr_tab[0]) * (1.0 / dense)
+    i = np.floor(x)
+    j = int(_clip(i, -1.0, yr_tab.size - 1.0)) + 1
+    return zr_pad[j] + (x - i) * dzr_pad[j] - (Y * s + Z * c)
+
+
+@njit(**_OPTS)
+def gaps(T, u, zw, y, c, s):
+    """``contact._gap`` on 2-D arrays of one shape (broadcast views welcome)."""
+    n, m = u.shape
+    out = np.empty((n, m))
+    for r in range(n):
+        for k in range(m):
+            out[r, k] = _gap(T, u[r, k], zw[r, k], y[r, k], c[r, k], s[r, k])
+    return out
+
+
+@njit(**_OPTS)
+def _fine(T, P, sc, y, c, s):
+    """``contact._fine`` for one candidate: the wheel arc length of the fine minimum."""
+    sw_tab, u_tab, zw_tab = T[11], T[12], T[13]
+    fine_step, w = P[3], int(P[4])
+    m = 2 * w + 1
+    g = np.empty(m)
+    sw = np.empty(m)
+    for k in range(m):
+        a = _clip(sc + fine_step * (k - w), sw_tab[0], sw_tab[-1])
+        sw[k] = a
+        j = _find(a, sw_tab)
+        g[k] = _gap(T, _at(j, a, sw_tab, u_tab), _at(j, a, sw_tab, zw_tab), y, c, s)
+    # np.argmin: the first minimum (a NaN wins, as in numpy)
+    jbest = 0
+    for k in range(1, m):
+        if g[k] < g[jbest] or (np.isnan(g[k]) and not np.isnan(g[jbest])):
+            jbest = k
+        if np.isnan(g[jbest]):
+            break
+    j = min(max(jbest, 1), m - 2)
+    g0, g1, g2 = g[j - 1], g[j], g[j + 1]
+    den = g0 - 2 * g1 + g2
+    t = 0.5 * (g0 - g2) / den if (np.isfinite(den) and den > 0) else 0.0
+    t = _clip(t, -1.0, 1.0)
+    return _clip(sw[j] + t * fine_step, sw_tab[0], sw_tab[-1])
+
+
+@njit(**_OPTS)
+def _start(T, sw, y, c, s):
+    """``contact._start``: the rail arc length below the wheel point at ``sw``."""
+    sign, e, r0 = T[0], T[1], T[2]
+    sw_tab, u_tab, zw_tab, yr_tab, sr_tab = T[11], T[12], T[13], T[14], T[15]
+    j = _find(sw, sw_tab)
+    u = _at(j, sw, sw_tab, u_tab)
+    zw = _at(j, sw, sw_tab, zw_tab)
+    Y, Z = sign * (e + u), r0 + zw
+    return _interp(sign * (y + Y * c - Z * s), yr_tab, sr_tab)
+
+
+@njit(**_OPTS)
+def _polish1(T, P, sw, sr, y, c, s, iterations):
+    """``contact._polish`` for one point: (sw, sr, gap, wy, wz, ty, tz, converged)."""
+    sign = T[0]
+    sw_max, sr_max = T[4], T[5]
+    yr_tab, sr_tab = T[14], T[15]
+    wx, wi, wK, rx, ri, rK = T[18], T[19], T[20], T[21], T[22], T[23]
+    lim, polish_tol, step_tol = 2.0 * P[2], P[5], P[6]
+    rot = complex(c, s)
+    sw0 = sw
+    for it in range(iterations):
+        pw, tw, aw = _jet(wx, wi, wK, sw)
+        tw = tw * rot
+        pr, tr, ar = _jet(rx, ri, rK, sr)
+        f1 = (pw * rot).real + y - pr.real
+        ctw = tw.conjugate()
+        f2 = (ctw * tr).imag
+        j11, mj12 = tw.real, tr.real
+        j21 = ((aw * rot).conjugate() * tr).imag
+        j22 = (ctw * ar).imag
+        det = j11 * j22 + mj12 * j21
+        dsw = (f1 * j22 + f2 * mj12) / det
+        dsr = (j11 * f2 - j21 * f1) / det
+        if not (abs(dsw) < lim and np.isfinite(dsr)):
+            break  # the step is not taken; the next would be the same
+        sw = _clip(sw - dsw, 0.0, sw_max)
+        sr = _clip(sr - dsr, 0.0, sr_max)
+        if it < iterations - 1 and abs(dsw) < step_tol and abs(dsr) < step_tol:
+            break  # converged: the row is left alone (contact._newton_tangent)
+    bad = abs(sw - sw0) > lim
+    if bad:
+        sw = sw0
+        wy = y + (_jet(wx, wi, wK, sw)[0] * rot).real
+        sr = _interp(sign * wy, yr_tab, sr_tab)
+    pw, tw, _ = _jet(wx, wi, wK, sw)
+    pw, tw = pw * rot, tw * rot
+    pr, tr, _ = _jet(rx, ri, rK, sr)
+    wy, wz = y + pw.real, pw.imag
+    conv = abs(wy - pr.real) < polish_tol and abs((tw.conjugate() * tr).imag) < polish_tol and not bad
+    if not conv:
+        sr = _interp(sign * wy, yr_tab, sr_tab)
+        pr = _jet(rx, ri, rK, sr)[0]
+    return sw, sr, pr.imag - wz, wy, wz, tw.real, tw.imag, conv
+
+
+@njit(**_OPTS)
+def polish(T, P, sw, sr, y, c, s, iterations):
+    """``contact._polish`` on 1-D arrays (one entry per point)."""
+    n = sw.size
+    o_sw, o_sr, o_g = np.empty(n), np.empty(n), np.empty(n)
+    o_wy, o_wz, o_ty, o_tz = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    o_c = np.empty(n, dtype=np.bool_)
+    for k in range(n):
+        (o_sw[k], o_sr[k], o_g[k], o_wy[k], o_wz[k], o_ty[k], o_tz[k],
+         o_c[k]) = _polish1(T, P, sw[k], sr[k], y[k], c[k], s[k], iterations)
+    return o_sw, o_sr, o_g, o_wy, o_wz, o_ty, o_tz, o_c
+
+
+@njit(**_OPTS)
+def _local_coarse(T, P, sw, y, c, s):
+    """``contact._local_coarse`` for one point: the coarse arc length of the local minimum."""
+    u_c, zw_c, s_c = T[8], T[9], T[10]
+    step, reach = T[6], int(P[7])
+    i0 = int(np.rint((sw - s_c[0]) / step))
+    best, sbest = np.inf, 0.0
+    first = True
+    for k in range(-reach, reach + 1):
+        i = min(max(i0 + k, 0), s_c.size - 1)
+        g = _gap(T, u_c[i], zw_c[i], y, c, s)
+        if first or g < best:
+            best, sbest, first = g, s_c[i], False
+    return sbest
+
+
+@njit(**_OPTS)
+def _coarse_bounds(T, y, c, s):
+    """``contact._coarse_slice``: (start, stop) of the coarse points that can touch."""
+    sign, e, r0 = T[0], T[1], T[2]
+    u_c, yr_tab = T[8], T[14]
+    smax = 0.0
+    for r in range(y.size):
+        smax = max(smax, abs(s[r]))
+    margin = 3.0 + 40.0 * smax
+    lo, hi = np.inf, -np.inf
+    for r in range(y.size):
+        a = sign * (sign * yr_tab[0] - y[r] + r0 * s[r]) / c[r] - e
+        b = sign * (sign * yr_tab[-1] - y[r] + r0 * s[r]) / c[r] - e
+        lo = min(lo, min(a, b))
+        hi = max(hi, max(a, b))
+    lo -= margin
+    hi += margin
+    i0 = np.searchsorted(u_c, lo)
+    i1 = np.searchsorted(u_c, hi, side="right")
+    i0, i1 = max(0, i0 - 1), min(u_c.size, i1 + 1)
+    if i1 - i0 < 3:
+        i0, i1 = max(0, min(i0, u_c.size - 3)), min(u_c.size, max(i1, 3))
+    return i0, i1
+
+
+@njit(**_OPTS)
+def _candidates_row(T, P, i0, i1, y, c, s, tolerance, out_sc, out_keep):
+    """``contact._candidates`` for one row: coarse arc lengths of up to 3 candidates.
+
+    Returns False where no rail lies below the wheel (``NoContactError`` in the caller)."""
+    u_c, zw_c, s_c = T[8], T[9], T[10]
+    margin, merge = P[0], P[1]
+    m = i1 - i0
+    g = np.empty(m)
+    gmin = np.inf
+    for k in range(m):
+        g[k] = _gap(T, u_c[i0 + k], zw_c[i0 + k], y, c, s)
+        gmin = min(gmin, g[k])
+    if not np.isfinite(gmin):
+        return False
+    thr = gmin + (tolerance + margin)
+    # the best 6 local minima, by value then by position (np.lexsort)
+    kk = 6
+    vals = np.full(kk, np.inf)
+    cols = np.full(kk, -1)
+    cnt = 0
+    for k in range(m):
+        gk = g[k]
+        if m == 1:
+            loc = True
+        elif k == 0:
+            loc = gk <= g[1]
+        elif k == m - 1:
+            loc = gk < g[m - 2]
+        else:
+            loc = gk < g[k - 1] and gk <= g[k + 1]
+        if not (loc and np.isfinite(gk) and gk <= thr):
+            continue
+        # insert after the equal values (stable)
+        pos = min(cnt, kk)
+        while pos > 0 and vals[pos - 1] > gk:
+            pos -= 1
+        if pos >= kk:
+            continue
+        for q in range(min(cnt, kk - 1), pos, -1):
+            vals[q], cols[q] = vals[q - 1], cols[q - 1]
+        vals[pos], cols[pos] = gk, k
+        cnt = min(cnt + 1, kk)
+    # merge candidates in one basin, then the first 3 kept
+    keep = np.zeros(kk, dtype=np.bool_)
+    for j in range(cnt):
+        keep[j] = True
+        for i in range(j):
+            if keep[i] and abs(s_c[i0 + cols[j]] - s_c[i0 + cols[i]]) < merge:
+                keep[j] = False
+                break
+    q = 0
+    for j in range(cnt):
+        if keep[j] and q < out_sc.size:
+            out_sc[q] = s_c[i0 + cols[j]]
+            out_keep[q] = True
+            q += 1
+    return True
+
+
+@njit(**_OPTS)
+def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
+    """``contact._solve_side`` for rows ``y``, ``phi``.
+
+    ``mode`` 0: full search (``prev_*`` ignored, the candidates searched); 1: around the
+    previous candidates (``research``); 2: the previous points polished, searched around
+    where that does not converge.  Returns (delta, ddelta, sw, sr, keep, gap, primary,
+    edge, bad_row); ``bad_row`` >= 0 is the first row with no rail below the wheel.
+    """
+    n = y.size
+    K = prev_keep.shape[1]
+    sw_tab = T[11]
+    sr_lo, sr_hi, edge_margin = T[7], T[24], P[8]
+    sw = np.zeros((n, K))
+    sr = np.zeros((n, K))
+    gap = np.full((n, K), np.inf)
+    keep = np.zeros((n, K), dtype=np.bool_)
+    delta, ddelta = np.empty(n), np.empty(n)
+    prim = np.zeros(n, dtype=np.intp)
+    edge = np.zeros(n, dtype=np.bool_)
+    sc = np.zeros(K)
+    kp = np.zeros(K, dtype=np.bool_)
+    i0 = i1 = 0
+    if mode == 0:
+        i0, i1 = _coarse_bounds(T, y, np.cos(phi), np.sin(phi))
+    for r in range(n):
+        c, s = np.cos(phi[r]), np.sin(phi[r])
+        if mode == 0:
+            sc[:] = 0.0
+            kp[:] = False
+            if not _candidates_row(T, P, i0, i1, y[r], c, s, tolerance, sc, kp):
+                return delta, ddelta, sw, sr, keep, gap, prim, edge, r
+        else:
+            kp[:] = prev_keep[r]
+        wy_p = wz_p = ty_p = tz_p = 0.0
+        best = np.inf
+        bk = -1
+        for k in range(K):
+            keep[r, k] = kp[k]
+            if not kp[k]:
+                continue
+            if mode == 2:
+                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, prev_sw[r, k], prev_sr[r, k], y[r], c, s, 3)
+                if not conv:
+                    sc0 = _local_coarse(T, P, prev_sw[r, k], y[r], c, s)
+                    swf = _fine(T, P, sc0, y[r], c, s)
+                    a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y[r], c, s), y[r], c, s, 4)
+            else:
+                sc0 = sc[k] if mode == 0 else _local_coarse(T, P, prev_sw[r, k], y[r], c, s)
+                swf = _fine(T, P, sc0, y[r], c, s)
+                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y[r], c, s), y[r], c, s, 4)
+            sw[r, k], sr[r, k], gap[r, k] = a, b, g
+            if bk < 0 or g < best:  # np.argmin over the row (inf where no candidate)
+                best, bk = g, k
+                wy_p, wz_p, ty_p, tz_p = wy, wz, ty, tz
+        if bk < 0:
+            bk = 0
+            wy_p, wz_p, ty_p, tz_p = 0.0, 0.0, 1.0, 0.0
+        prim[r] = bk
+        delta[r] = gap[r, bk]
+        slope = tz_p / ty_p
+        ddelta[r] = -slope * wz_p - (wy_p - y[r])
+        swp, srp = sw[r, bk], sr[r, bk]
+        edge[r] = (swp <= sw_tab[0] + edge_margin) or (swp >= sw_tab[-1] - edge_margin) or (
+            srp <= sr_lo + edge_margin) or (srp >= sr_hi - edge_margin)
+    return delta, ddelta, sw, sr, keep, gap, prim, edge, -1
+
+
+@njit(**_OPTS)
+def coarse_delta(T, y, phi):
+    """``contact._coarse_delta``: the smallest coarse-grid gap per row [mm]."""
+    u_c, zw_c = T[8], T[9]
+    c, s = np.cos(phi), np.sin(phi)
+    i0, i1 = _coarse_bounds(T, y, c, s)
+    out = np.empty(y.size)
+    for r in range(y.size):
+        g = np.inf
+        for k in range(i0, i1):
+            g = min(g, _gap(T, u_c[k], zw_c[k], y[r], c[r], s[r]))
+        out[r] = g
+    return out
