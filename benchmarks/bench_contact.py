@@ -12,6 +12,8 @@ medians of ``--repeat`` runs, thread CPU time (``time.thread_time``) and wall ti
 * at 141 shifts (-7 ... 7 mm) and 201 shifts (-10 ... 10 mm, 0.1 mm);
 * warm (the per-profile lookup tables cached by an earlier call) and cold (the cache
   cleared before each call, so the tables are built inside it);
+* with both contact engines: numba (compiled kernels, ``wrprofile[fast]``; compiled once
+  and cached on disk before the timings start) and numpy, and their ratio;
 * beside the previous implementation (commit 3ca673d, kept as ``benchmarks/_contact_v0.py``)
   measured alternately in the same process, with the ratio;
 * with ``--baseline REV``, also beside ``wrprofile/contact.py`` as it was at the git revision
@@ -78,11 +80,11 @@ def measure(fns: dict, repeat: int) -> dict:
     return {k: (statistics.median(cpu[k]), statistics.median(wall[k])) for k in fns}
 
 
-def call(module, setup, y, cold: bool):
+def call(module, setup, y, cold: bool, **kw):
     def run():
         if cold:
             module._TABLE_CACHE.clear()
-        module.contact_table(setup, y)
+        module.contact_table(setup, y, **kw)
     return run
 
 
@@ -115,6 +117,9 @@ def process_times(repeat: int) -> dict:
             "wrprofile --help": [py, "-m", "wrprofile", "--help"],
             "wrprofile contact -o out.csv (201 shifts)": [py, "-m", "wrprofile", "contact", "-o", out],
         }
+        if new._engine.have_numba():
+            cmds["  ... --contact-engine numba"] = [py, "-m", "wrprofile", "contact", "--contact-engine", "numba",
+                                                   "-o", out]
         times = {k: [] for k in cmds}
         for _ in range(repeat):
             for k, c in cmds.items():
@@ -134,24 +139,31 @@ def main(argv=None) -> int:
     base = baseline_module(args.baseline) if args.baseline else None
     bname = args.baseline[:7] if args.baseline else ""
     grids = {141: np.round(np.arange(-70, 71) * 0.1, 10), 201: new.DEFAULT_SHIFTS}
+    engines = ["numba", "numpy"] if new._engine.have_numba() else ["numpy"]
     print(f"contact_table with roll and jump refinement; medians of {r} alternating runs, one core; "
-          "thread CPU / wall [ms]; v0 = commit 3ca673d")
-    extra = f" {bname + ' CPU':>12s} {bname + ' wall':>12s} {bname + '/new':>11s}" if base else ""
-    print(f"{'pair':22s} {'shifts':>6s} {'':5s} {'new CPU':>8s} {'new wall':>8s} {'v0 CPU':>8s} {'v0 wall':>8s} "
-          f"{'v0/new CPU':>10s}" + extra)
+          "thread CPU / wall [ms]; engines numba (compiled, wrprofile[fast]) and numpy; v0 = commit 3ca673d")
+    head = "".join(f" {e + ' CPU':>9s} {e + ' wall':>9s}" for e in engines)
+    extra = f" {bname + ' CPU':>12s} {bname + '/' + engines[0]:>12s}" if base else ""
+    ratio = f" {'numpy/numba':>11s}" if len(engines) > 1 else ""
+    print(f"{'pair':22s} {'shifts':>6s} {'':5s}" + head + f" {'v0 CPU':>8s}" + ratio
+          + f" {'v0/' + engines[0]:>9s}" + extra)
     for name, setup in pairs().items():
         for n, y in grids.items():
             for cold in (False, True):
-                fns = {"new": call(new, setup, y, cold), "v0": call(v0, setup, y, cold)}
+                fns = {e: call(new, setup, y, cold, engine=e) for e in engines}
+                fns["v0"] = call(v0, setup, y, cold)
                 if base:
                     fns["base"] = call(base, setup, y, cold)
                 res = measure(fns, r)
-                (nc, nw), (oc, ow) = res["new"], res["v0"]
-                line = (f"{name:22s} {n:6d} {'cold' if cold else 'warm':5s} {nc * 1e3:8.1f} {nw * 1e3:8.1f} "
-                        f"{oc * 1e3:8.1f} {ow * 1e3:8.1f} {oc / nc:10.2f}")
+                best = res[engines[0]][0]
+                line = f"{name:22s} {n:6d} {'cold' if cold else 'warm':5s}"
+                line += "".join(f" {res[e][0] * 1e3:9.1f} {res[e][1] * 1e3:9.1f}" for e in engines)
+                line += f" {res['v0'][0] * 1e3:8.1f}"
+                if len(engines) > 1:
+                    line += f" {res['numpy'][0] / best:11.2f}"
+                line += f" {res['v0'][0] / best:9.2f}"
                 if base:
-                    bc, bw = res["base"]
-                    line += f" {bc * 1e3:12.1f} {bw * 1e3:12.1f} {bc / nc:11.2f}"
+                    line += f" {res['base'][0] * 1e3:12.1f} {res['base'][0] / best:12.2f}"
                 print(line, flush=True)
     if not args.no_cli:
         print(f"CLI processes, wall [s], medians of {r} alternating runs:")

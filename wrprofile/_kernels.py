@@ -241,20 +241,19 @@ def _local_coarse(T, P, sw, y, c, s):
 
 
 @njit(**_OPTS)
-def _coarse_bounds(T, y, c, s):
-    """``contact._coarse_slice``: (start, stop) of the coarse points that can touch."""
-    sign, e, r0 = T[0], T[1], T[2]
-    u_c, yr_tab = T[8], T[14]
-    smax = 0.0
-    for r in range(y.size):
-        smax = max(smax, abs(s[r]))
+def _ends(T, y, c, s):
+    """Wheel lateral positions ``u`` above the two ends of the rail (``contact._coarse_slice``)."""
+    sign, e, r0, yr_tab = T[0], T[1], T[2], T[14]
+    a = sign * (sign * yr_tab[0] - y + r0 * s) / c - e
+    b = sign * (sign * yr_tab[-1] - y + r0 * s) / c - e
+    return min(a, b), max(a, b)
+
+
+@njit(**_OPTS)
+def _bounds(T, lo, hi, smax):
+    """(start, stop) of the coarse points within ``lo ... hi`` plus the margin for the roll."""
+    u_c = T[8]
     margin = 3.0 + 40.0 * smax
-    lo, hi = np.inf, -np.inf
-    for r in range(y.size):
-        a = sign * (sign * yr_tab[0] - y[r] + r0 * s[r]) / c[r] - e
-        b = sign * (sign * yr_tab[-1] - y[r] + r0 * s[r]) / c[r] - e
-        lo = min(lo, min(a, b))
-        hi = max(hi, max(a, b))
     lo -= margin
     hi += margin
     i0 = np.searchsorted(u_c, lo)
@@ -263,6 +262,26 @@ def _coarse_bounds(T, y, c, s):
     if i1 - i0 < 3:
         i0, i1 = max(0, min(i0, u_c.size - 3)), min(u_c.size, max(i1, 3))
     return i0, i1
+
+
+@njit(**_OPTS)
+def _coarse_bounds(T, y, c, s):
+    """``contact._coarse_slice``: (start, stop) of the coarse points that can touch at any row."""
+    smax = 0.0
+    lo, hi = np.inf, -np.inf
+    for r in range(y.size):
+        smax = max(smax, abs(s[r]))
+        a, b = _ends(T, y[r], c[r], s[r])
+        lo, hi = min(lo, a), max(hi, b)
+    return _bounds(T, lo, hi, smax)
+
+
+@njit(**_OPTS)
+def _row_bounds(T, y, c, s):
+    """:func:`_coarse_bounds` for one row: the coarse points outside lie off the rail (their
+    gap is +inf), so the search over these finds what the search over the batch's finds."""
+    a, b = _ends(T, y, c, s)
+    return _bounds(T, a, b, abs(s))
 
 
 @njit(**_OPTS)
@@ -326,71 +345,204 @@ def _candidates_row(T, P, i0, i1, y, c, s, tolerance, out_sc, out_keep):
 
 
 @njit(**_OPTS)
-def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
-    """``contact._solve_side`` for rows ``y``, ``phi``.
+def _side_row(T, P, r, y, c, s, tolerance, mode, i0, i1, sw, sr, keep, gap, delta, ddelta, prim, edge):
+    """One row of ``contact._solve_side``, in place: row ``r`` of the state arrays holds the
+    previous candidates on entry (modes 1, 2) and the new state on return.
 
-    ``mode`` 0: full search (``prev_*`` ignored, the candidates searched); 1: around the
-    previous candidates (``research``); 2: the previous points polished, searched around
-    where that does not converge.  Returns (delta, ddelta, sw, sr, keep, gap, primary,
-    edge, bad_row); ``bad_row`` >= 0 is the first row with no rail below the wheel.
+    ``mode`` 0: full search over the coarse points ``i0:i1``; 1: around the previous
+    candidates (``research``); 2: the previous points polished, searched around where that
+    does not converge.  Returns False where no rail lies below the wheel.
+    """
+    K = keep.shape[1]
+    sw_tab = T[11]
+    sr_lo, sr_hi, edge_margin = T[7], T[24], P[8]
+    sc = np.zeros(K)
+    kp = np.zeros(K, dtype=np.bool_)
+    if mode == 0:
+        if not _candidates_row(T, P, i0, i1, y, c, s, tolerance, sc, kp):
+            return False
+    else:
+        for k in range(K):
+            kp[k] = keep[r, k]
+    wy_p = wz_p = ty_p = tz_p = 0.0
+    best = np.inf
+    bk = -1
+    for k in range(K):
+        keep[r, k] = kp[k]
+        if not kp[k]:
+            sw[r, k], sr[r, k], gap[r, k] = 0.0, 0.0, np.inf
+            continue
+        if mode == 2:
+            a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, sw[r, k], sr[r, k], y, c, s, 3)
+            if not conv:
+                sc0 = _local_coarse(T, P, sw[r, k], y, c, s)
+                swf = _fine(T, P, sc0, y, c, s)
+                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y, c, s), y, c, s, 4)
+        else:
+            sc0 = sc[k] if mode == 0 else _local_coarse(T, P, sw[r, k], y, c, s)
+            swf = _fine(T, P, sc0, y, c, s)
+            a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y, c, s), y, c, s, 4)
+        sw[r, k], sr[r, k], gap[r, k] = a, b, g
+        if bk < 0 or g < best:  # np.argmin over the row (inf where no candidate)
+            best, bk = g, k
+            wy_p, wz_p, ty_p, tz_p = wy, wz, ty, tz
+    if bk < 0:
+        bk = 0
+        wy_p, wz_p, ty_p, tz_p = 0.0, 0.0, 1.0, 0.0
+    prim[r] = bk
+    delta[r] = gap[r, bk]
+    slope = tz_p / ty_p
+    ddelta[r] = -slope * wz_p - (wy_p - y)
+    swp, srp = sw[r, bk], sr[r, bk]
+    edge[r] = (swp <= sw_tab[0] + edge_margin) or (swp >= sw_tab[-1] - edge_margin) or (
+        srp <= sr_lo + edge_margin) or (srp >= sr_hi - edge_margin)
+    return True
+
+
+@njit(**_OPTS)
+def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
+    """``contact._solve_side`` for rows ``y``, ``phi`` (``mode`` as in :func:`_side_row`).
+
+    Returns (delta, ddelta, sw, sr, keep, gap, primary, edge, bad_row); ``bad_row`` >= 0
+    is the first row with no rail below the wheel.
     """
     n = y.size
     K = prev_keep.shape[1]
-    sw_tab = T[11]
-    sr_lo, sr_hi, edge_margin = T[7], T[24], P[8]
-    sw = np.zeros((n, K))
-    sr = np.zeros((n, K))
+    sw, sr = np.zeros((n, K)), np.zeros((n, K))
     gap = np.full((n, K), np.inf)
     keep = np.zeros((n, K), dtype=np.bool_)
+    if mode != 0:
+        sw[:, :], sr[:, :], keep[:, :] = prev_sw, prev_sr, prev_keep
     delta, ddelta = np.empty(n), np.empty(n)
     prim = np.zeros(n, dtype=np.intp)
     edge = np.zeros(n, dtype=np.bool_)
-    sc = np.zeros(K)
-    kp = np.zeros(K, dtype=np.bool_)
     i0 = i1 = 0
     if mode == 0:
         i0, i1 = _coarse_bounds(T, y, np.cos(phi), np.sin(phi))
     for r in range(n):
         c, s = np.cos(phi[r]), np.sin(phi[r])
-        if mode == 0:
-            sc[:] = 0.0
-            kp[:] = False
-            if not _candidates_row(T, P, i0, i1, y[r], c, s, tolerance, sc, kp):
-                return delta, ddelta, sw, sr, keep, gap, prim, edge, r
-        else:
-            kp[:] = prev_keep[r]
-        wy_p = wz_p = ty_p = tz_p = 0.0
-        best = np.inf
-        bk = -1
-        for k in range(K):
-            keep[r, k] = kp[k]
-            if not kp[k]:
-                continue
-            if mode == 2:
-                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, prev_sw[r, k], prev_sr[r, k], y[r], c, s, 3)
-                if not conv:
-                    sc0 = _local_coarse(T, P, prev_sw[r, k], y[r], c, s)
-                    swf = _fine(T, P, sc0, y[r], c, s)
-                    a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y[r], c, s), y[r], c, s, 4)
-            else:
-                sc0 = sc[k] if mode == 0 else _local_coarse(T, P, prev_sw[r, k], y[r], c, s)
-                swf = _fine(T, P, sc0, y[r], c, s)
-                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y[r], c, s), y[r], c, s, 4)
-            sw[r, k], sr[r, k], gap[r, k] = a, b, g
-            if bk < 0 or g < best:  # np.argmin over the row (inf where no candidate)
-                best, bk = g, k
-                wy_p, wz_p, ty_p, tz_p = wy, wz, ty, tz
-        if bk < 0:
-            bk = 0
-            wy_p, wz_p, ty_p, tz_p = 0.0, 0.0, 1.0, 0.0
-        prim[r] = bk
-        delta[r] = gap[r, bk]
-        slope = tz_p / ty_p
-        ddelta[r] = -slope * wz_p - (wy_p - y[r])
-        swp, srp = sw[r, bk], sr[r, bk]
-        edge[r] = (swp <= sw_tab[0] + edge_margin) or (swp >= sw_tab[-1] - edge_margin) or (
-            srp <= sr_lo + edge_margin) or (srp >= sr_hi - edge_margin)
+        if not _side_row(T, P, r, y[r], c, s, tolerance, mode, i0, i1, sw, sr, keep, gap, delta, ddelta, prim, edge):
+            return delta, ddelta, sw, sr, keep, gap, prim, edge, r
     return delta, ddelta, sw, sr, keep, gap, prim, edge, -1
+
+
+@njit(**_OPTS)
+def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l, mode_r, unsearch, local,
+               local_step, stall_ratio):
+    """The roll iteration of ``contact._solve`` (its loop; the re-solves after it stay in
+    Python), row by row: safeguarded Newton on ``f(φ) = δ_R - δ_L`` with Illinois regula
+    falsi inside the bracket ``[lo, hi]``, the same steps and decisions per row as the
+    vectorised loop, so each row's iterates are the numpy engine's.
+
+    ``phi``, ``lo``, ``hi`` (n,) are the start and bracket (changed in place into the
+    result); ``first_rigid``: the first step with the rigid-rotation derivative only
+    (no start given); ``mode_l``/``mode_r``: the :func:`_side_row` mode of the steps that
+    only follow the candidates (1 or 2); ``unsearch``: those steps leave the row
+    "not searched" (the caller searches again at the converged roll); ``local``: small
+    steps follow the candidates at all.
+
+    Returns the two side states (delta, ddelta, sw, sr, keep, gap, primary, edge each),
+    ``searched``, ``phi_full`` (the roll of each row's last full search) and a status:
+    -1 converged; ``r`` (left) or ``n + r`` (right) no rail below that wheel at row ``r``;
+    ``-2 - r`` the iteration did not converge at row ``r``.
+    """
+    n = y.size
+    K = 3
+    swl, srl, gapl = np.zeros((n, K)), np.zeros((n, K)), np.full((n, K), np.inf)
+    swr, srr, gapr = np.zeros((n, K)), np.zeros((n, K)), np.full((n, K), np.inf)
+    keepl, keepr = np.zeros((n, K), dtype=np.bool_), np.zeros((n, K), dtype=np.bool_)
+    dl, ddl, dr, ddr = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    priml, primr = np.zeros(n, dtype=np.intp), np.zeros(n, dtype=np.intp)
+    edgel, edger = np.zeros(n, dtype=np.bool_), np.zeros(n, dtype=np.bool_)
+    searched = np.ones(n, dtype=np.bool_)
+    phi_full = phi.copy()
+    # the first state: a full search of all rows at their start (bounds over all rows)
+    c0, s0 = np.cos(phi), np.sin(phi)
+    a0, a1 = _coarse_bounds(TL, y, c0, s0)
+    b0, b1 = _coarse_bounds(TR, y, c0, s0)
+    for r in range(n):
+        if not _side_row(TL, P, r, y[r], c0[r], s0[r], tolerance, 0, a0, a1, swl, srl, keepl, gapl, dl, ddl, priml,
+                         edgel):
+            return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
+                searched, phi_full, r
+    for r in range(n):
+        if not _side_row(TR, P, r, y[r], c0[r], s0[r], tolerance, 0, b0, b1, swr, srr, keepr, gapr, dr, ddr, primr,
+                         edger):
+            return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
+                searched, phi_full, n + r
+    e2 = TL[1] + TR[1]
+    for r in range(n):
+        flo, fhi = np.nan, np.nan
+        side_prev = 0
+        f_prev = np.inf
+        phi_last = np.nan
+        la, ha = lo[r], hi[r]
+        converged = False
+        for it in range(120):
+            pa = phi[r]
+            f = dr[r] - dl[r]
+            fp = ddr[r] - ddl[r]
+            if it == 0 and first_rigid:
+                fp = min(fp, -e2)
+            done = abs(f) < tol_f
+            up = f > 0
+            if up and side_prev == 1:
+                fhi = 0.5 * fhi
+            if (not up) and side_prev == -1:
+                flo = 0.5 * flo
+            if up:
+                la, flo = pa, f
+            else:
+                ha, fhi = pa, f
+            side_prev = 1 if up else -1
+            rigid = pa + f / e2
+            newton = pa - f / fp if fp < 0 else rigid
+            known = np.isfinite(flo) and np.isfinite(fhi)
+            falsi = la - flo * (ha - la) / (fhi - flo) if known else rigid
+            stall = known and abs(f) > stall_ratio * f_prev
+            use_newton = np.isfinite(newton) and newton > la and newton < ha and not stall
+            new = newton if use_newton else falsi
+            if (not known) and abs(f) >= f_prev and abs(pa - phi_last) > 0:
+                new = pa + 4.0 * (pa - phi_last)
+            phi_last = pa
+            if not (new > la and new < ha):
+                new = 0.5 * (la + ha)
+            if it >= 40:
+                new = 0.5 * (la + ha)
+            f_prev = abs(f)
+            done = done or abs(new - pa) < 1e-15 or ha - la < 1e-14
+            if done:
+                converged = True
+                break
+            small = abs(new - pa) < local_step and local
+            phi[r] = new
+            c, s = np.cos(new), np.sin(new)
+            if small:
+                _side_row(TL, P, r, y[r], c, s, tolerance, mode_l, 0, 0, swl, srl, keepl, gapl, dl, ddl, priml, edgel)
+                _side_row(TR, P, r, y[r], c, s, tolerance, mode_r, 0, 0, swr, srr, keepr, gapr, dr, ddr, primr, edger)
+                if unsearch:
+                    searched[r] = False
+            else:
+                searched[r] = True
+                a0, a1 = _row_bounds(TL, y[r], c, s)
+                b0, b1 = _row_bounds(TR, y[r], c, s)
+                bad = -1
+                if not _side_row(TL, P, r, y[r], c, s, tolerance, 0, a0, a1, swl, srl, keepl, gapl, dl, ddl, priml,
+                                 edgel):
+                    bad = r
+                elif not _side_row(TR, P, r, y[r], c, s, tolerance, 0, b0, b1, swr, srr, keepr, gapr, dr, ddr, primr,
+                                   edger):
+                    bad = n + r
+                if bad >= 0:
+                    return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, \
+                        edger, searched, phi_full, bad
+                phi_full[r] = new
+        lo[r], hi[r] = la, ha
+        if not converged:
+            return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
+                searched, phi_full, -2 - r
+    return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
+        searched, phi_full, -1
 
 
 @njit(**_OPTS)
@@ -398,9 +550,9 @@ def coarse_delta(T, y, phi):
     """``contact._coarse_delta``: the smallest coarse-grid gap per row [mm]."""
     u_c, zw_c = T[8], T[9]
     c, s = np.cos(phi), np.sin(phi)
-    i0, i1 = _coarse_bounds(T, y, c, s)
     out = np.empty(y.size)
     for r in range(y.size):
+        i0, i1 = _row_bounds(T, y[r], c[r], s[r])
         g = np.inf
         for k in range(i0, i1):
             g = min(g, _gap(T, u_c[k], zw_c[k], y[r], c[r], s[r]))

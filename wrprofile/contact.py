@@ -630,10 +630,59 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     L, R = sides
     n = y.size
     phi = np.zeros(n) if (phi0 is None or not roll) else np.clip(np.asarray(phi0, dtype=float), -0.09, 0.09)
+    measured = not (L.analytic and R.analytic)
+    research = False if (fast and measured) else None
+    tol_f = ROLL_TOL if roll_tol is None else roll_tol
+    if roll and L.kt is not None and R.kt is not None:
+        phi, phi_full, sl, sr_, searched = _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, phi0 is None,
+                                                          research, local)
+    else:
+        phi, phi_full, sl, sr_, searched = _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f, phi0 is None,
+                                                       research, local)
+    if not roll:
+        return phi, sl, sr_
+    return _solve_after(sides, y, tolerance, phi, phi_full, sl, sr_, searched, bracket, depth, roll_tol, tol_f,
+                        research, verify, fast, local)
+
+
+def _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, first_rigid, research, local):
+    """The loop of :func:`_roll_numpy` by the compiled kernel (``wrprofile._kernels.roll_solve``)."""
+    from wrprofile import _kernels
+
+    L, R = sides
+    n = y.size
+    if bracket is None:
+        lo, hi = np.full(n, -0.1), np.full(n, 0.1)
+    else:
+        lo, hi = (np.array(b, dtype=float, copy=True) for b in bracket)
+    mode = [2 if (research is False or sd.analytic) else 1 for sd in sides]
+    phi = np.array(phi, dtype=float)  # the kernel works on it in place
+    out = _kernels.roll_solve(L.kt, R.kt, _KERNEL_PARAMS, np.ascontiguousarray(y, dtype=float), phi, lo, hi,
+                              float(tolerance), float(tol_f), bool(first_rigid), mode[0], mode[1], research is False,
+                              bool(local), LOCAL_ROLL_STEP, STALL_RATIO)
+    status = int(out[-1])
+    if status >= 0:  # a full search found no rail below a wheel (the numpy engine's error)
+        side, row = (L, status) if status < n else (R, status - n)
+        raise NoContactError(
+            f"{side.name} wheel {side.wheel.label} and rail {side.rail.label} never touch at shift "
+            f"y = {y[row]:.4f} mm: no rail lies below the wheel; check the gauge, flange-back spacing and "
+            "rail origin offset")
+    if status <= -2:  # pragma: no cover - Newton with regula falsi always converges
+        raise ContactError(f"the roll angle did not converge at y = {y[-2 - status]:.4f} mm")
+    return phi, out[-2], _SideState(*out[0:8]), _SideState(*out[8:16]), out[-3]
+
+
+def _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f, first_rigid, research, local):
+    """The initial state and the roll iteration of :func:`_solve`, vectorised over the rows.
+
+    Returns ``(phi, phi_full, left state, right state, searched)``."""
+    L, R = sides
+    n = y.size
+    phi0 = None if first_rigid else phi
     sl = _solve_side(L, y, phi, tolerance)
     sr_ = _solve_side(R, y, phi, tolerance)
     if not roll:
-        return phi, sl, sr_
+        return phi, phi, sl, sr_, np.ones(n, dtype=bool)
     phi_full = phi.copy()  # roll at each row's last full search
     if bracket is None:
         lo, hi = np.full(n, -0.1), np.full(n, 0.1)
@@ -645,10 +694,7 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     phi_last = np.full(n, np.nan)  # the roll of the previous step
     active = np.arange(n)
     cur_l, cur_r = sl, sr_
-    measured = not (L.analytic and R.analytic)
-    research = False if (fast and measured) else None
     searched = np.ones(n, dtype=bool)  # the row's state comes from a search at its roll
-    tol_f = ROLL_TOL if roll_tol is None else roll_tol
     for it in range(120):
         pa = phi[active]
         f = cur_r.delta - cur_l.delta
@@ -714,6 +760,15 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
         cur_l, cur_r = _concat(parts_l), _concat(parts_r)
     else:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at {active.size} shift(s), e.g. y = {y[active[0]]:.4f} mm")
+    return phi, phi_full, sl, sr_, searched
+
+
+def _solve_after(sides, y, tolerance, phi, phi_full, sl, sr_, searched, bracket, depth, roll_tol, tol_f, research,
+                 verify, fast, local):
+    """The steps of :func:`_solve` after the roll iteration: the search at the converged roll
+    (measured profiles), the unconverged rows, and the check for a lower basin."""
+    L, R = sides
+    n = y.size
     if research is False and not searched.all():
         # the search around the candidates at the converged roll (measured profiles)
         rows = np.flatnonzero(~searched)
@@ -1169,8 +1224,12 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     out["secondary_contact_angle"] = g_2 * nan
     out["secondary_r"] = (sd.r0 + zw2) * nan
     out["secondary_gap"] = np.where(has, g2 - st.delta, np.nan)
-    out["secondary_wheel_lateral_radius"] = sd.wheel.lateral_radius_at_s(sw2) * nan
-    out["secondary_rail_lateral_radius"] = sd.rail.lateral_radius_at_s(sr2) * nan
+    # the radii only where there is a secondary point (a window fit per point on measured profiles)
+    for key, prof, at in (("secondary_wheel_lateral_radius", sd.wheel, sw2),
+                          ("secondary_rail_lateral_radius", sd.rail, sr2)):
+        out[key] = np.full(rows.size, np.nan)
+        if has.any():
+            out[key][has] = prof.lateral_radius_at_s(at[has])
     out["secondary_wheel_longitudinal_radius"] = (sd.r0 + zw2) / np.cos(g_2) * nan
     return out
 
@@ -2052,25 +2111,31 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
         return math.inf
     rails = {} if rails is None else rails
     if side not in rails:  # the placed rail surface, lateral towards the field side (as contact's tables)
-        pl = rail_placement(setup, side)
-        total = rail.arc_length[-1]
-        sr = np.linspace(0.0, total, max(int(total / 0.01) + 1, 4 * rail.n_points))
-        yt, zt = pl.to_track(*rail.curve(sr), sign)
-        lat = sign * yt
-        run = longest_increasing_run(lat)
-        rails[side] = (lat[run], zt[run])
+        def build():
+            pl = rail_placement(setup, side)
+            total = rail.arc_length[-1]
+            sr = np.linspace(0.0, total, max(int(total / 0.01) + 1, 4 * rail.n_points))
+            yt, zt = pl.to_track(*rail.curve(sr), sign)
+            lat = sign * yt
+            run = longest_increasing_run(lat)
+            return lat[run], zt[run]
+        # one rail serves a whole fleet of wheels: placed once (keyed as _prepare_side's tables)
+        rails[side] = _cached(("barrier rail", rail.content_key, side, setup.rail_angle(side), setup.gauge,
+                               setup.gauge_depth, setup.rail_origin_offset), build)
     lat, zt = rails[side]
     u = np.linspace(u1, u2, int(min(max((u2 - u1) / 0.01, 50), 4000)) + 1)
     Y = sign * (setup.wheel_origin_offset + u)
     Z = setup.r0_of(side) + wheel.z_at(u)
 
-    def gap(ph):
+    def gap(ph, Y=Y, Z=Z):
         c, s = math.cos(ph), math.sin(ph)
         return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
 
-    def ends(ph):
-        g = gap(ph)
-        return float(g[0] - g[-1]) if np.isfinite(g[[0, -1]]).all() else math.nan
+    Y2, Z2 = Y[[0, -1]], Z[[0, -1]]
+
+    def ends(ph):  # the gap at the two contact points only (the same values as gap(ph)[[0, -1]])
+        g = gap(ph, Y2, Z2)
+        return float(g[0] - g[-1]) if np.isfinite(g).all() else math.nan
 
     phi = np.asarray(phi, dtype=float)
     k = int(np.clip(np.searchsorted(y, j.y), 1, y.size - 1))
