@@ -129,3 +129,32 @@ def test_cli_engine_option(tmp_path, capsys, monkeypatch):
     assert main(["contact", "--y", "-1:1:0.5", "-o", str(a)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unknown contact engine 'fortran'" in err[0], err
+
+
+def test_fleet_rows_are_the_same_with_either_engine(tmp_path):
+    from dataclasses import replace
+
+    import pandas as pd
+
+    from wrprofile.batch import FleetOptions, fleet_table
+    from wrprofile.tables import read_metadata
+    from wrprofile.synthetic import wear_family, write_fleet
+
+    write_fleet(tmp_path, wear_family(3, hollow=(0.0, 1.5), noise_y=0.01, noise_z=0.01, n_points=800, seed=5))
+    wheels = sorted(tmp_path.glob("*.whl"))
+    base = FleetOptions(shifts=(-8.0, 8.0, 0.1))
+    out = {}
+    for engine in ("numpy", "numba"):
+        out[engine] = fleet_table(wheels, ["60E1"], options=replace(base, contact_engine=engine),
+                                  output=tmp_path / f"{engine}.csv")
+        meta = read_metadata(tmp_path / f"{engine}.csv")
+        assert meta["run"]["contact_engine"] == f"{engine} (asked: {engine})"
+    a, b = out["numpy"], out["numba"]
+    assert (a["status"] == "ok").all() and list(a.columns) == list(b.columns)
+    for c in a.columns:
+        if pd.api.types.is_float_dtype(a[c]):
+            assert np.allclose(a[c], b[c], rtol=1e-7, atol=1e-8, equal_nan=True), c
+        elif c not in ("seconds",):
+            assert a[c].astype(str).tolist() == b[c].astype(str).tolist(), c
+    with pytest.raises(SetupError, match="unknown contact engine"):
+        FleetOptions(contact_engine="gpu")

@@ -1228,8 +1228,22 @@ def run_fleet(pairs, options: FleetOptions = FleetOptions(), *, jobs: int | None
                        run={"pairs": summary.done, "errors": summary.failed, "resumed": summary.resumed,
                             "flagged": summary.flagged, "over_limit": summary.over_limit,
                             "engine": f"dask ({scheduler})" if scheduler else f"local processes ({jobs})",
+                            "contact_engine": _contact_engine_said(options.contact_engine, scheduler),
                             "seconds": round(summary.seconds, 3)})
     return summary
+
+
+def _contact_engine_said(engine: str, scheduler) -> str:
+    """The contact engine the workers ran, as the table's metadata says it (``docs/contact.md``,
+    "Engines"): ``auto`` on a running Dask cluster is resolved by each worker's installation."""
+    from wrprofile import _engine
+
+    if engine == "auto" and scheduler and scheduler != "dask":
+        return "auto (numba where the worker has it, else numpy; the numbers are the same)"
+    try:
+        return f"{_engine.resolve(engine)} (asked: {engine})"
+    except SetupError as exc:  # pragma: no cover - refused before the run starts
+        return f"{engine}: {exc}"
 
 
 def _skip_done(pairs, sink: TableSink, summary: FleetSummary):
