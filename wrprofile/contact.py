@@ -137,6 +137,7 @@ class _Side:
     dzr_pad: np.ndarray = None  # dzr_tab[:-1] between zeros
     rjet: tuple = ()  # rail curve as complex cubic pieces in the track frame
     kt: tuple | None = None  # the same tables for the compiled engine (_kernel_tables), None: numpy
+    dense_of: list = field(default_factory=list, compare=False, repr=False)  # _dense_side's result, once made
 
 
 
@@ -500,11 +501,15 @@ class _SideState:
     edge: np.ndarray  # (n,) primary contact at the end of the data
 
     def take(self, rows) -> "_SideState":
-        return _SideState(*(getattr(self, f.name)[rows] for f in fields(self)))
+        return _SideState(self.delta[rows], self.ddelta[rows], self.sw[rows], self.sr[rows], self.keep[rows],
+                          self.gap[rows], self.primary[rows], self.edge[rows])
 
     def put(self, rows, other: "_SideState") -> None:
-        for f in fields(self):
-            getattr(self, f.name)[rows] = getattr(other, f.name)
+        for name in _STATE_FIELDS:
+            getattr(self, name)[rows] = getattr(other, name)
+
+
+_STATE_FIELDS = tuple(f.name for f in fields(_SideState))
 
 
 
@@ -1300,14 +1305,20 @@ DENSE_VERIFY_TOL = 2e-4  # [mm] a point lower than the contact by more than this
 
 def _dense_side(sd: _Side) -> _Side:
     """The side with its coarse search grid at ``DENSE_COARSE_STEP`` (cached per profile)."""
+    if sd.dense_of:  # the same side asked again (every _verify_dense call of one table)
+        return sd.dense_of[0]
+
     def build():
         n = int(math.floor((sd.sw_tab[-1] - sd.sw_tab[0]) / DENSE_COARSE_STEP)) + 1
         sc = sd.sw_tab[0] + DENSE_COARSE_STEP * np.arange(n)
         uc, zc = sd.wheel.curve(sc)
         return uc, zc, sc
     uc, zc, sc = _cached(("dense", sd.wheel.content_key), build)
-    dense = replace(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP)
-    return dense if sd.kt is None else replace(dense, kt=_kernel_tables(dense))
+    dense = replace(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP, dense_of=[])
+    if sd.kt is not None:
+        dense = replace(dense, kt=_kernel_tables(dense))
+    sd.dense_of.append(dense)
+    return dense
 
 
 def _verify_dense(sides, y, roll, tolerance, phi, sl, sr):
