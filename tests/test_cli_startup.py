@@ -49,10 +49,11 @@ def test_command_modules_are_what_pkgutil_lists():
 
 
 def test_a_contact_run_on_standard_names_imports_no_reader_shapely_or_pandas(tmp_path):
+    # nor numba: one pair runs on the numpy engine unless --contact-engine says otherwise
     out = tmp_path / "c.csv"
     code = ("import sys; from wrprofile.cli import main\n"
             f"assert main(['contact', '--y=-1:1:0.5', '-o', {str(out)!r}]) == 0\n"
-            "mods = ('wrprofile.io', 'wrprofile.convention', 'shapely', 'pandas', 'matplotlib', 'html')\n"
+            "mods = ('wrprofile.io', 'wrprofile.convention', 'shapely', 'pandas', 'matplotlib', 'html', 'numba')\n"
             "print('LOADED', sorted(m for m in mods if m in sys.modules))")
     assert _run_code(code).splitlines()[-1] == "LOADED []"
     assert out.read_text().count("\n") == 6  # header + 5 shifts

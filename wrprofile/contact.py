@@ -1389,6 +1389,34 @@ def _coarse_delta(sd: _Side, y, phi) -> np.ndarray:
     return np.min(g, axis=1)
 
 
+def _scan_suspects(sides, y, phi, sl, sr) -> np.ndarray:
+    """The shifts whose roll scan in :func:`_lowest_equilibrium` can move the solution.
+
+    A row moves only where the wheelset height at a stable crossing of the scan,
+    ``gc <= max(g_q, g_q+1)`` with ``g = min(δ_L, δ_R)`` on the coarse grid, exceeds the
+    current one by ``2 COARSE_MARGIN``.  Each coarse ``δ`` is a minimum over the coarse points,
+    so the gap at any one of them bounds it from above: with the coarse point nearest to each
+    wheel's contact, ``B_q = min(g_L(q), g_R(q)) >= g_q``, and a row whose ``max_q B_q`` stays
+    below the threshold cannot move.  Skipping it changes nothing (the same rows move, to the
+    same roots); it replaces 65 × 2 coarse searches per shift by 65 × 2 gap values.
+    """
+    L, R = sides
+    P = phi[:, None] + ROLL_SCAN[None, :]
+    c, s = np.cos(P), np.sin(P)
+    bound = None
+    rows = np.arange(y.size)
+    for sd, st in ((L, sl), (R, sr)):
+        sw = st.sw[rows, st.primary]
+        k = _clip(np.rint((sw - sd.s_coarse[0]) / sd.coarse_step), 0, sd.s_coarse.size - 1).astype(np.intp)
+        g = _gap(sd, sd.u_coarse[k][:, None], sd.zw_coarse[k][:, None], y[:, None], c, s)
+        bound = g if bound is None else np.minimum(bound, g)
+    with np.errstate(invalid="ignore"):
+        top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
+    g_cur = np.minimum(sl.delta, sr.delta)
+    # (+1e-9: the linear interpolation of gc may exceed max(g_q, g_q+1) by rounding)
+    return np.flatnonzero(~(top + 1e-9 <= g_cur + 2 * COARSE_MARGIN))
+
+
 def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     """Where ``f(φ)`` has several stable roots, take the one with the lowest wheelset.
 
@@ -1401,7 +1429,9 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     solved again inside that bracket.  Without steep flanks nothing is scanned.
     """
     L, R = sides
-    suspect = np.arange(y.size)  # every shift (rows are scanned together)
+    suspect = _scan_suspects(sides, y, phi, sl, sr)
+    if suspect.size == 0:
+        return phi, sl, sr
     P = phi[suspect, None] + ROLL_SCAN[None, :]
     Y = np.repeat(y[suspect], ROLL_SCAN.size)
     dl = _coarse_delta(L, Y, P.ravel()).reshape(P.shape)
