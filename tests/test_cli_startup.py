@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import io
 import pkgutil
+import os
 import subprocess
 import sys
 
@@ -17,7 +18,8 @@ from wrprofile.errors import ProfileError, ProfileFormatError, ProfileKindError
 
 
 def _run_code(code: str) -> str:
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    env = {k: v for k, v in os.environ.items() if k != "WRPROFILE_CONTACT_ENGINE"}  # the defaults are tested
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
 
 
 def test_version_answers_as_argparse_does():

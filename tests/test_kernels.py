@@ -18,7 +18,8 @@ from wrprofile.errors import SetupError
 from wrprofile.io import read_profile
 from wrprofile.standards import standard_profile
 
-numba = pytest.importorskip("numba", reason="the compiled engine needs numba (pip install 'wrprofile[fast]')")
+needs_numba = pytest.mark.skipif(_engine.resolve("auto") != "numba",  # installed and loading
+                                 reason="the compiled engine needs numba (pip install 'wrprofile[fast]')")
 
 #: positions, Δr, roll [mm, rad]: the engines differ by rounding only (~1e-12)
 ABS = 1e-8
@@ -58,6 +59,7 @@ def _pairs(shared_data=None):
     return out
 
 
+@needs_numba
 @pytest.mark.parametrize("name", ["S1002/60E1 1:40", "S1002/60E1 1:20"])
 @pytest.mark.parametrize("roll", [True, False])
 def test_engines_agree_on_the_standard_pair(name, roll):
@@ -65,6 +67,7 @@ def test_engines_agree_on_the_standard_pair(name, roll):
     assert_same_tables(contact_table(setup, roll=roll, engine="numpy"), contact_table(setup, roll=roll, engine="numba"))
 
 
+@needs_numba
 @pytest.mark.parametrize("name", ["Manchester", "Car7216/60E1", "Car7216/HR"])
 def test_engines_agree_on_measured_pairs(shared_data, name):
     setup = _pairs(shared_data)[name]
@@ -72,6 +75,7 @@ def test_engines_agree_on_measured_pairs(shared_data, name):
     assert_same_tables(contact_table(setup, y, engine="numpy"), contact_table(setup, y, engine="numba"))
 
 
+@needs_numba
 def test_engines_agree_on_an_asymmetric_grid(shared_data):
     # no mirror shortcut: both halves solved
     setup = _pairs(shared_data)["Car7216/60E1"]
@@ -87,6 +91,7 @@ def test_the_numpy_engine_is_mirror_exact():
     assert_mirror_exact(table)
 
 
+@needs_numba
 def test_kernel_interpolation_is_numpys():
     from wrprofile import _kernels
 
@@ -100,6 +105,8 @@ def test_kernel_interpolation_is_numpys():
 
 def test_engine_choice(monkeypatch):
     monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    monkeypatch.setattr(_engine, "have_numba", lambda: True)
+    monkeypatch.setattr(_engine, "_KERNELS_OK", [None])  # as if the kernels had imported
     assert _engine.resolve() == "numba"  # auto, numba installed
     assert _engine.resolve("numpy") == "numpy"
     with use_engine("numpy"):
@@ -112,12 +119,39 @@ def test_engine_choice(monkeypatch):
     monkeypatch.setenv("WRPROFILE_CONTACT_ENGINE", "fortran")
     with pytest.raises(SetupError, match="unknown contact engine 'fortran'.*auto, numpy, numba"):
         _engine.resolve()
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE")
+    # a numba that is installed but does not load: auto falls back, an explicit request says why
+    monkeypatch.setattr(_engine, "_KERNELS_OK", [RuntimeError("no locator available")])
+    assert _engine.resolve("auto") == "numpy"
+    with pytest.raises(SetupError, match="does not load here.*NUMBA_CACHE_DIR"):
+        _engine.resolve("numba")
+    # no numba at all
     monkeypatch.setattr(_engine, "have_numba", lambda: False)
     assert _engine.resolve("auto") == "numpy"
     with pytest.raises(SetupError, match=r"pip install 'wrprofile\[fast\]'"):
         contact_table(Setup.default(), engine="numba")
 
 
+def test_a_fleet_takes_the_engine_in_force_and_refuses_one_that_cannot_run(tmp_path, monkeypatch):
+    from wrprofile.batch import FleetOptions, fleet_table
+    from wrprofile.synthetic import wear_family, write_fleet
+    from wrprofile.tables import read_metadata
+
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    write_fleet(tmp_path, wear_family(1, hollow=(0.0, 1.0), n_points=400, seed=1))
+    wheels = sorted(tmp_path.glob("*.whl"))
+    options = FleetOptions(shifts=(-3.0, 3.0, 0.5), smoothing=0)
+    assert options.contact_engine is None
+    with use_engine("numpy"):  # a context does not cross into worker processes: the fleet passes it on
+        fleet_table(wheels, ["60E1"], options=options, output=tmp_path / "a.csv")
+    assert read_metadata(tmp_path / "a.csv")["run"]["contact_engine"] == "numpy (asked: numpy)"
+    monkeypatch.setattr(_engine, "have_numba", lambda: False)
+    with pytest.raises(SetupError, match=r"needs numba"):
+        fleet_table(wheels, ["60E1"], options=FleetOptions(contact_engine="numba"), output=tmp_path / "b.csv")
+    assert not (tmp_path / "b.csv").exists()  # refused before any work
+
+
+@needs_numba
 def test_cli_engine_option(tmp_path, capsys, monkeypatch):
     monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
@@ -131,6 +165,7 @@ def test_cli_engine_option(tmp_path, capsys, monkeypatch):
     assert len(err) == 1 and "unknown contact engine 'fortran'" in err[0], err
 
 
+@needs_numba
 def test_fleet_rows_are_the_same_with_either_engine(tmp_path):
     from dataclasses import replace
 
@@ -158,3 +193,23 @@ def test_fleet_rows_are_the_same_with_either_engine(tmp_path):
             assert a[c].astype(str).tolist() == b[c].astype(str).tolist(), c
     with pytest.raises(SetupError, match="unknown contact engine"):
         FleetOptions(contact_engine="gpu")
+
+
+def test_the_equilibrium_scan_bound_changes_nothing(shared_data, monkeypatch):
+    """The roll scan skips the shifts its upper bound rules out (contact._scan_suspects); scanning
+    every shift gives the same table, bit for bit (Car7216 on 60E1: steep worn flanks, several
+    equilibria possible, jumps located by subdivision)."""
+    from wrprofile import contact
+
+    setup = _pairs(shared_data)["Car7216/60E1"]
+    y = np.round(np.arange(-80, 81) * 0.1, 10)
+    pruned = contact_table(setup, y)
+    scanned = []
+    monkeypatch.setattr(contact, "_scan_suspects",
+                        lambda sides, y, *a: scanned.append(y.size) or np.arange(y.size))
+    full = contact_table(setup, y)
+    assert scanned, "the pair must go through the equilibrium scan"
+    ca, cb = pruned.column_arrays(), full.column_arrays()
+    for name in ca:
+        np.testing.assert_array_equal(np.asarray(ca[name]), np.asarray(cb[name]), err_msg=name)
+    assert pruned.jumps == full.jumps

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import importlib
 import importlib.util
 import os
 
@@ -33,8 +34,29 @@ def check(name) -> str:
 
 
 def have_numba() -> bool:
-    """Whether numba can be imported (without importing it)."""
+    """Whether numba is installed (without importing it)."""
     return importlib.util.find_spec("numba") is not None
+
+
+_KERNELS_OK: list = []  # [None] once wrprofile._kernels imported, [exception] if it failed
+
+
+def _kernels_problem():
+    """Why the compiled kernels cannot be used (an exception), or None; imports them once."""
+    if not _KERNELS_OK:
+        try:
+            importlib.import_module("wrprofile._kernels")  # numba, and the on-disk cache locator
+        except Exception as exc:  # a numba that does not import here (numpy mismatch, no cache dir)
+            _KERNELS_OK.append(exc)
+        else:
+            _KERNELS_OK.append(None)
+    return _KERNELS_OK[0]
+
+
+def chosen():
+    """The engine name in force without an explicit argument: the one set by :func:`use`, else
+    ``WRPROFILE_CONTACT_ENGINE``, else ``"auto"`` (not resolved: a fleet passes it to its workers)."""
+    return check(_CHOSEN.get() or os.environ.get("WRPROFILE_CONTACT_ENGINE") or "auto")
 
 
 @contextlib.contextmanager
@@ -61,14 +83,18 @@ def resolve(name=None) -> str:
     SetupError
         An unknown name, or ``"numba"`` where numba is not installed.
     """
-    if name is None:
-        name = _CHOSEN.get() or os.environ.get("WRPROFILE_CONTACT_ENGINE") or "auto"
-    key = check(name)
+    key = chosen() if name is None else check(name)
     if key == "numpy":
         return key
-    if have_numba():
+    if not have_numba():
+        if key == "numba":
+            raise SetupError("the numba contact engine needs numba: pip install 'wrprofile[fast]' "
+                             "(or use --contact-engine numpy)")
+        return "numpy"
+    problem = _kernels_problem()
+    if problem is None:
         return "numba"
     if key == "numba":
-        raise SetupError("the numba contact engine needs numba: pip install 'wrprofile[fast]' "
-                         "(or use --contact-engine numpy)")
-    return "numpy"
+        raise SetupError(f"the numba contact engine does not load here ({type(problem).__name__}: {problem}); "
+                         "use --contact-engine numpy, or set NUMBA_CACHE_DIR to a writable folder")
+    return "numpy"  # auto: a numba that does not import is as good as none

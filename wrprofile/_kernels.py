@@ -11,7 +11,7 @@ all rows per array operation (a few microseconds each, about 2 ms per one-side s
 whatever the row count), this one runs each row's search and polish in one loop.
 
 Which engine runs is chosen in :mod:`wrprofile.contact` (``engine=`` /
-``WRPROFILE_ENGINE``, ``docs/contact.md`` "Engines").  Nothing here is imported unless the
+``WRPROFILE_CONTACT_ENGINE``, ``docs/contact.md`` "Engines").  Nothing here is imported unless the
 compiled engine is asked for: importing numba costs about 0.5 s.
 
 Sources: the method is that of ``wrprofile.contact`` (``docs/contact.md`` §2); nothing
@@ -300,8 +300,8 @@ def _candidates_row(T, P, i0, i1, y, c, s, tolerance, out_sc, out_keep):
     if not np.isfinite(gmin):
         return False
     thr = gmin + (tolerance + margin)
-    # the best 6 local minima, by value then by position (np.lexsort)
-    kk = 6
+    # the best 2 K local minima, by value then by position (np.lexsort)
+    kk = 2 * int(P[9])
     vals = np.full(kk, np.inf)
     cols = np.full(kk, -1)
     cnt = 0
@@ -447,7 +447,7 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
     ``-2 - r`` the iteration did not converge at row ``r``.
     """
     n = y.size
-    K = 3
+    K = int(P[9])
     swl, srl, gapl = np.zeros((n, K)), np.zeros((n, K)), np.full((n, K), np.inf)
     swr, srr, gapr = np.zeros((n, K)), np.zeros((n, K)), np.full((n, K), np.inf)
     keepl, keepr = np.zeros((n, K), dtype=np.bool_), np.zeros((n, K), dtype=np.bool_)

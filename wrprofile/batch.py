@@ -102,10 +102,12 @@ class FleetOptions:
         plausibility flags always use :data:`wrprofile.limits.EN15313`).
     conicity_limit : float or None
         Largest admissible equivalent conicity at the reference amplitude [-].
-    contact_engine : {"auto", "numpy", "numba"}
+    contact_engine : {"auto", "numpy", "numba"} or None
         How the contact search runs in every worker (``docs/contact.md``, "Engines"):
-        ``"auto"`` (default) is the numba-compiled search where numba is installed
+        ``"auto"`` is the numba-compiled search where numba is installed
         (``wrprofile[fast]``), several times faster per pair; the numbers are the same.
+        ``None`` (default): what ``wrprofile.contact.use_engine`` or
+        ``WRPROFILE_CONTACT_ENGINE`` say where the fleet is started, else ``"auto"``.
 
     Without ``r0_left``/``r0_right`` in ``setup`` a wheel's header diameter sets r0
     (:func:`wrprofile.assembly.r0_from_header`), else 460 mm.
@@ -119,7 +121,7 @@ class FleetOptions:
     limits: object = None
     conicity_limit: float | None = None
     rail_position: str = "auto"
-    contact_engine: str = "auto"
+    contact_engine: str | None = None
 
     def describe(self) -> dict:
         """The options as plain values (the fleet table's metadata; ``--resume`` compares them)."""
@@ -141,7 +143,8 @@ class FleetOptions:
     def __post_init__(self):
         from wrprofile import _engine
 
-        object.__setattr__(self, "contact_engine", _engine.check(self.contact_engine))
+        if self.contact_engine is not None:
+            object.__setattr__(self, "contact_engine", _engine.check(self.contact_engine))
         if self.conicity_limit is not None and not (
                 isinstance(self.conicity_limit, (int, float)) and math.isfinite(self.conicity_limit)
                 and self.conicity_limit > 0):
@@ -1186,6 +1189,7 @@ def run_fleet(pairs, options: FleetOptions = FleetOptions(), *, jobs: int | None
         On SIGINT/SIGTERM (the CLI's handlers raise it): the finished rows are committed first.
     """
     jobs = _check_jobs(jobs)
+    options = with_contact_engine(options, scheduler)
     log = log or (lambda msg: None)
     summary = FleetSummary()
     t0 = time.perf_counter()
@@ -1233,6 +1237,24 @@ def run_fleet(pairs, options: FleetOptions = FleetOptions(), *, jobs: int | None
     return summary
 
 
+def with_contact_engine(options: FleetOptions, scheduler: str | None = None) -> FleetOptions:
+    """``options`` with the contact engine in force here written in, checked.
+
+    The engine goes to the workers by name (a :func:`wrprofile.contact.use_engine` context
+    does not cross into other processes); one that cannot run here (numba asked for and not
+    installed) is refused with ``SetupError`` before any work.  A running Dask cluster
+    (``tcp://...``) decides on its own workers.
+    """
+    from dataclasses import replace
+
+    from wrprofile import _engine
+
+    options = replace(options, contact_engine=options.contact_engine or _engine.chosen())
+    if not scheduler or scheduler == "dask":
+        _engine.resolve(options.contact_engine)
+    return options
+
+
 def _contact_engine_said(engine: str, scheduler) -> str:
     """The contact engine the workers ran, as the table's metadata says it (``docs/contact.md``,
     "Engines"): ``auto`` on a running Dask cluster is resolved by each worker's installation."""
@@ -1240,10 +1262,9 @@ def _contact_engine_said(engine: str, scheduler) -> str:
 
     if engine == "auto" and scheduler and scheduler != "dask":
         return "auto (numba where the worker has it, else numpy; the numbers are the same)"
-    try:
-        return f"{_engine.resolve(engine)} (asked: {engine})"
-    except SetupError as exc:  # pragma: no cover - refused before the run starts
-        return f"{engine}: {exc}"
+    if engine == "auto":  # (without importing numba in this process)
+        return f"{'numba' if _engine.have_numba() else 'numpy'} (asked: auto)"
+    return f"{engine} (asked: {engine})"
 
 
 def _skip_done(pairs, sink: TableSink, summary: FleetSummary):
@@ -1316,6 +1337,7 @@ def fleet_table(wheels=None, rails=None, *, pairing: str = "product", pairs_file
 
     rows: list = []
     rails = None if rails is None else list(rails)
+    options = with_contact_engine(options, scheduler)
     sink = TableSink(output, resume=resume, metadata=fleet_metadata(
         options, rails=None if rails is None else list(rails), pairing=pairing, pairs_file=pairs_file,
         command="wrprofile.batch.fleet_table")) if output is not None else None

@@ -137,7 +137,8 @@ class _Side:
     dzr_pad: np.ndarray = None  # dzr_tab[:-1] between zeros
     rjet: tuple = ()  # rail curve as complex cubic pieces in the track frame
     kt: tuple | None = None  # the same tables for the compiled engine (_kernel_tables), None: numpy
-    dense_of: list = field(default_factory=list, compare=False, repr=False)  # _dense_side's result, once made
+    # _dense_side's result, once made (not an init field: dataclasses.replace starts it empty)
+    dense_of: list = field(default_factory=list, init=False, compare=False, repr=False)
 
 
 
@@ -183,9 +184,15 @@ def _prepare_side(setup: Setup, side: str, engine: str = "numpy") -> _Side:
     return sd
 
 
+def _side_with(sd: _Side, **changes) -> _Side:
+    """``sd`` with other tables; the compiled engine's copy of them (``kt``) made again."""
+    out = replace(sd, **changes)
+    return out if sd.kt is None else replace(out, kt=_kernel_tables(out))
+
+
 #: Parameters of the compiled kernels (wrprofile._kernels), in the order they index them.
 _KERNEL_PARAMS = np.array([COARSE_MARGIN, MERGE_DISTANCE, COARSE_STEP, FINE_STEP, round(FINE_REACH / FINE_STEP),
-                           POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN])
+                           POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN, MAX_CANDIDATES])
 
 
 def _kernel_tables(sd: _Side) -> tuple:
@@ -1314,9 +1321,7 @@ def _dense_side(sd: _Side) -> _Side:
         uc, zc = sd.wheel.curve(sc)
         return uc, zc, sc
     uc, zc, sc = _cached(("dense", sd.wheel.content_key), build)
-    dense = replace(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP, dense_of=[])
-    if sd.kt is not None:
-        dense = replace(dense, kt=_kernel_tables(dense))
+    dense = _side_with(sd, u_coarse=uc, zw_coarse=zc, s_coarse=sc, coarse_step=DENSE_COARSE_STEP)
     sd.dense_of.append(dense)
     return dense
 
@@ -2160,9 +2165,8 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
             lat = sign * yt
             run = longest_increasing_run(lat)
             return lat[run], zt[run]
-        # one rail serves a whole fleet of wheels: placed once (keyed as _prepare_side's tables)
-        rails[side] = _cached(("barrier rail", rail.content_key, side, setup.rail_angle(side), setup.gauge,
-                               setup.gauge_depth, setup.rail_origin_offset), build)
+        # one rail serves a whole fleet of wheels: placed once per placement
+        rails[side] = _cached(("barrier rail", rail.content_key, side, rail_placement(setup, side)), build)
     lat, zt = rails[side]
     u = np.linspace(u1, u2, int(min(max((u2 - u1) / 0.01, 50), 4000)) + 1)
     Y = sign * (setup.wheel_origin_offset + u)
@@ -2244,7 +2248,8 @@ def contact_table(setup: Setup, y=None, *, roll: bool = True, tolerance: float =
     engine : {"auto", "numpy", "numba"}, optional
         How the one-side search runs (``wrprofile._engine.resolve``): numpy arrays over all
         shifts, or the same steps compiled by numba (``pip install wrprofile[fast]``),
-        several times faster per pair once compiled.  Default: the environment variable
+        several times faster per pair once compiled.  Default: the engine set by
+        :func:`use_engine` (a context), else the environment variable
         ``WRPROFILE_CONTACT_ENGINE``, else ``"auto"`` (numba where installed).
 
     Returns

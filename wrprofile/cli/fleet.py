@@ -94,18 +94,19 @@ def _options(args):
                         smoothing=args.smoothing, rail_position=rail_position_from_args(args),
                         limits=limit_set(args.limits) if args.limits else None,
                         conicity_limit=args.conicity_limit,
-                        contact_engine=args.contact_engine or os.environ.get("WRPROFILE_CONTACT_ENGINE") or "auto"), rails
+                        contact_engine=args.contact_engine), rails
 
 
 def _check_pairs_up_front(options, rails) -> None:
     """Every option error before any work: the rails and the setup are built once here (exit 2)."""
     from wrprofile.assembly import Setup, lateral_play
-    from wrprofile.batch import _rail
+    from wrprofile.batch import _rail, with_contact_engine
     from wrprofile.contact import shift_grid
     from wrprofile.errors import WrProfileError
     from wrprofile.standards import standard_profile
 
     shift_grid(*options.shifts)
+    with_contact_engine(options)  # numba asked for and not installed: refused here
     wheel = standard_profile("S1002")
     for r in rails:
         try:
