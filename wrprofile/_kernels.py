@@ -372,16 +372,22 @@ def _side_row(T, P, r, y, c, s, tolerance, mode, i0, i1, sw, sr, keep, gap, delt
         if not kp[k]:
             sw[r, k], sr[r, k], gap[r, k] = 0.0, 0.0, np.inf
             continue
-        if mode == 2:
-            a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, sw[r, k], sr[r, k], y, c, s, 3)
-            if not conv:
-                sc0 = _local_coarse(T, P, sw[r, k], y, c, s)
-                swf = _fine(T, P, sc0, y, c, s)
-                a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y, c, s), y, c, s, 4)
-        else:
-            sc0 = sc[k] if mode == 0 else _local_coarse(T, P, sw[r, k], y, c, s)
-            swf = _fine(T, P, sc0, y, c, s)
-            a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, swf, _start(T, swf, y, c, s), y, c, s, 4)
+        # mode 2 first polishes the previous point (3 steps), and searches around it only where
+        # that does not converge; modes 0 and 1 search (full / around the previous point) and
+        # polish (4 steps).  One call site per step function: each is compiled inline once.
+        search = mode != 2
+        while True:
+            if search:
+                sc0 = sc[k] if mode == 0 else _local_coarse(T, P, sw[r, k], y, c, s)
+                a0 = _fine(T, P, sc0, y, c, s)
+                b0 = _start(T, a0, y, c, s)
+                steps = 4
+            else:
+                a0, b0, steps = sw[r, k], sr[r, k], 3
+            a, b, g, wy, wz, ty, tz, conv = _polish1(T, P, a0, b0, y, c, s, steps)
+            if search or conv:
+                break
+            search = True
         sw[r, k], sr[r, k], gap[r, k] = a, b, g
         if bk < 0 or g < best:  # np.argmin over the row (inf where no candidate)
             best, bk = g, k
@@ -471,6 +477,8 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
             return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
                 searched, phi_full, n + r
     e2 = TL[1] + TR[1]
+    stl = (swl, srl, keepl, gapl, dl, ddl, priml, edgel)
+    stt = (swr, srr, keepr, gapr, dr, ddr, primr, edger)
     for r in range(n):
         flo, fhi = np.nan, np.nan
         side_prev = 0
@@ -518,25 +526,22 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
             phi[r] = new
             c, s = np.cos(new), np.sin(new)
             if small:
-                _side_row(TL, P, r, y[r], c, s, tolerance, mode_l, 0, 0, swl, srl, keepl, gapl, dl, ddl, priml, edgel)
-                _side_row(TR, P, r, y[r], c, s, tolerance, mode_r, 0, 0, swr, srr, keepr, gapr, dr, ddr, primr, edger)
                 if unsearch:
                     searched[r] = False
             else:
                 searched[r] = True
-                a0, a1 = _row_bounds(TL, y[r], c, s)
-                b0, b1 = _row_bounds(TR, y[r], c, s)
-                bad = -1
-                if not _side_row(TL, P, r, y[r], c, s, tolerance, 0, a0, a1, swl, srl, keepl, gapl, dl, ddl, priml,
-                                 edgel):
-                    bad = r
-                elif not _side_row(TR, P, r, y[r], c, s, tolerance, 0, b0, b1, swr, srr, keepr, gapr, dr, ddr, primr,
-                                   edger):
-                    bad = n + r
-                if bad >= 0:
-                    return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, \
-                        edger, searched, phi_full, bad
                 phi_full[r] = new
+            for side in range(2):  # left, then right (one call site: compiled inline once)
+                T = TL if side == 0 else TR
+                st = stl if side == 0 else stt
+                mode = (mode_l if side == 0 else mode_r) if small else 0
+                i0 = i1 = 0
+                if mode == 0:
+                    i0, i1 = _row_bounds(T, y[r], c, s)
+                if not _side_row(T, P, r, y[r], c, s, tolerance, mode, i0, i1, st[0], st[1], st[2], st[3], st[4],
+                                 st[5], st[6], st[7]):
+                    return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, \
+                        edger, searched, phi_full, r + side * n
         lo[r], hi[r] = la, ha
         if not converged:
             return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
