@@ -201,8 +201,9 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.slow
 def test_sigkill_half_way_then_resume_gives_the_uninterrupted_table(tmp_path):
     d = tmp_path / "w"
-    # enough wheels that the run outlasts a few 2 s chunk commits on an idle machine too
-    n = 40
+    # enough wheels that the run outlasts its first chunk commit (200 rows or 2 s) on an idle
+    # machine with the compiled contact search too
+    n = 300
     write_fleet(d, wear_family(n, hollow=(0.0, 1.5), noise_z=0.0, n_points=400, seed=9))
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     cmd = [sys.executable, "-m", "wrprofile", "fleet", str(d), *FAST_ARGS, "--jobs", "2"]

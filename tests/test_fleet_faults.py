@@ -32,10 +32,11 @@ def wheels(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def many_wheels(tmp_path_factory):
-    # enough wheels that a run outlasts its first chunk commits (2 s) on a fast machine: the
-    # signal tests interrupt it half-way, so the size costs no time
+    # enough wheels that a run goes on well after its first chunk commit (200 rows or 2 s), with
+    # the compiled contact search too: the signal tests interrupt it half-way, so the size costs
+    # no time
     d = tmp_path_factory.mktemp("faultfleet_many")
-    write_fleet(d, wear_family(80, hollow=(0.0, 1.2), noise_z=0.0, n_points=400, seed=5))
+    write_fleet(d, wear_family(400, hollow=(0.0, 1.2), noise_z=0.0, n_points=400, seed=5))
     return d
 
 
@@ -90,7 +91,7 @@ def test_sigint_exits_130_within_2s_keeps_finished_rows(many_wheels, tmp_path):
     assert rc == 130 and dt < 2.0, (rc, dt, err)
     assert len(err) == 1 and "interrupted (SIGINT)" in err[0] and "--resume" in err[0]
     df = read_table(out)
-    assert 1 <= len(df) < 80 and (df.status == "ok").all() and list(df.columns) == list(COLUMNS)
+    assert 1 <= len(df) < len(list(many_wheels.glob("*.whl"))) and (df.status == "ok").all() and list(df.columns) == list(COLUMNS)
 
 
 @pytest.mark.slow
