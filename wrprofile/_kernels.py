@@ -563,3 +563,56 @@ def coarse_delta(T, y, phi):
             g = min(g, _gap(T, u_c[k], zw_c[k], y[r], c[r], s[r]))
         out[r] = g
     return out
+
+
+@njit(**_OPTS)
+def _descend(T, i, y, c, s):
+    """From coarse point ``i``, step to a lower neighbour while there is one: (index, gap)."""
+    u_c, zw_c = T[8], T[9]
+    n = u_c.size
+    g = _gap(T, u_c[i], zw_c[i], y, c, s)
+    for _ in range(4 * n):
+        if i > 0:
+            gl = _gap(T, u_c[i - 1], zw_c[i - 1], y, c, s)
+            if gl < g:
+                i, g = i - 1, gl
+                continue
+        if i < n - 1:
+            gr = _gap(T, u_c[i + 1], zw_c[i + 1], y, c, s)
+            if gr < g:
+                i, g = i + 1, gr
+                continue
+        break
+    return i, g
+
+
+@njit(**_OPTS)
+def scan_top(TL, TR, y, phi, offsets, q0, kl, kr):
+    """An upper bound of ``max_q min(δ_L, δ_R)`` over the roll scan of ``contact._lowest_equilibrium``
+    (coarse grid), per row.
+
+    Each side's contact is followed from its coarse point ``kl``/``kr`` at the scan's centre
+    ``q0`` outwards, one roll angle at a time, by descending to the lowest neighbouring coarse
+    point: every gap found is that of a coarse point, so it bounds the coarse ``δ`` from above,
+    and following the moving contact keeps the bound close to it (``contact._scan_suspects``).
+    """
+    n, m = y.size, offsets.size
+    top = np.empty(n)
+    for r in range(n):
+        best = -np.inf
+        for d in range(2):
+            step = 1 if d == 0 else -1
+            il, ir = kl[r], kr[r]
+            q = q0
+            while 0 <= q < m:
+                p = phi[r] + offsets[q]
+                c, s = np.cos(p), np.sin(p)
+                il, gl = _descend(TL, il, y[r], c, s)
+                ir, gr = _descend(TR, ir, y[r], c, s)
+                b = min(gl, gr)
+                if np.isnan(b):
+                    b = np.inf
+                best = max(best, b)
+                q += step
+        top[r] = best
+    return top

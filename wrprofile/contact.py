@@ -1406,17 +1406,27 @@ def _scan_suspects(sides, y, phi, sl, sr) -> np.ndarray:
     same roots); it replaces 65 × 2 coarse searches per shift by 65 × 2 gap values.
     """
     L, R = sides
-    P = phi[:, None] + ROLL_SCAN[None, :]
-    c, s = np.cos(P), np.sin(P)
-    bound = None
     rows = np.arange(y.size)
+    near = []
     for sd, st in ((L, sl), (R, sr)):
         sw = st.sw[rows, st.primary]
-        k = _clip(np.rint((sw - sd.s_coarse[0]) / sd.coarse_step), 0, sd.s_coarse.size - 1).astype(np.intp)
-        g = _gap(sd, sd.u_coarse[k][:, None], sd.zw_coarse[k][:, None], y[:, None], c, s)
-        bound = g if bound is None else np.minimum(bound, g)
-    with np.errstate(invalid="ignore"):
-        top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
+        near.append(_clip(np.rint((sw - sd.s_coarse[0]) / sd.coarse_step), 0, sd.s_coarse.size - 1).astype(np.intp))
+    if L.kt is not None and R.kt is not None:
+        # the compiled engine follows each contact along the scan (a tighter bound, so fewer
+        # shifts are scanned; the tables are the same whichever valid bound decides)
+        from wrprofile import _kernels
+
+        top = _kernels.scan_top(L.kt, R.kt, np.ascontiguousarray(y, dtype=float), np.ascontiguousarray(phi),
+                                ROLL_SCAN, ROLL_SCAN.size // 2, near[0], near[1])
+    else:
+        P = phi[:, None] + ROLL_SCAN[None, :]
+        c, s = np.cos(P), np.sin(P)
+        bound = None
+        for sd, k in zip(sides, near):
+            g = _gap(sd, sd.u_coarse[k][:, None], sd.zw_coarse[k][:, None], y[:, None], c, s)
+            bound = g if bound is None else np.minimum(bound, g)
+        with np.errstate(invalid="ignore"):
+            top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
     g_cur = np.minimum(sl.delta, sr.delta)
     # (+1e-9: the linear interpolation of gc may exceed max(g_q, g_q+1) by rounding)
     return np.flatnonzero(~(top + 1e-9 <= g_cur + 2 * COARSE_MARGIN))
