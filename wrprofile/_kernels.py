@@ -434,7 +434,7 @@ def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
 
 @njit(**_OPTS)
 def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l, mode_r, unsearch, local,
-               local_step, stall_ratio):
+               local_step, stall_ratio, research_after):
     """The roll iteration of ``contact._solve`` (its loop; the re-solves after it stay in
     Python), row by row: safeguarded Newton on ``f(φ) = δ_R - δ_L`` with Illinois regula
     falsi inside the bracket ``[lo, hi]``, the same steps and decisions per row as the
@@ -444,8 +444,9 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
     result); ``first_rigid``: the first step with the rigid-rotation derivative only
     (no start given); ``mode_l``/``mode_r``: the :func:`_side_row` mode of the steps that
     only follow the candidates (1 or 2); ``unsearch``: those steps leave the row
-    "not searched" (the caller searches again at the converged roll); ``local``: small
-    steps follow the candidates at all.
+    "not searched"; ``research_after``: such rows are then searched around their candidates
+    at the converged roll (mode 1, as ``contact._solve_after`` does); ``local``: small steps
+    follow the candidates at all.
 
     Returns the two side states (delta, ddelta, sw, sr, keep, gap, primary, edge each),
     ``searched``, ``phi_full`` (the roll of each row's last full search) and a status:
@@ -546,6 +547,15 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
         if not converged:
             return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
                 searched, phi_full, -2 - r
+        if research_after and not searched[r]:
+            # contact._solve_after's search around the candidates at the converged roll (mode 1
+            # on both sides; ``searched`` is returned as the loop left it, for the caller's check)
+            c, s = np.cos(phi[r]), np.sin(phi[r])
+            for side in range(2):
+                T = TL if side == 0 else TR
+                st = stl if side == 0 else stt
+                _side_row(T, P, r, y[r], c, s, tolerance, 1, 0, 0, st[0], st[1], st[2], st[3], st[4], st[5], st[6],
+                          st[7])
     return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
         searched, phi_full, -1
 

@@ -646,15 +646,15 @@ def _solve(sides, y, roll: bool, tolerance, phi0=None, bracket=None, depth: int 
     research = False if (fast and measured) else None
     tol_f = ROLL_TOL if roll_tol is None else roll_tol
     if roll and L.kt is not None and R.kt is not None:
-        phi, phi_full, sl, sr_, searched = _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, phi0 is None,
-                                                          research, local)
+        phi, phi_full, sl, sr_, searched, researched = _roll_compiled(sides, y, phi, bracket, tolerance, tol_f,
+                                                                      phi0 is None, research, local)
     else:
-        phi, phi_full, sl, sr_, searched = _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f, phi0 is None,
-                                                       research, local)
+        phi, phi_full, sl, sr_, searched, researched = _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f,
+                                                                   phi0 is None, research, local)
     if not roll:
         return phi, sl, sr_
     return _solve_after(sides, y, tolerance, phi, phi_full, sl, sr_, searched, bracket, depth, roll_tol, tol_f,
-                        research, verify, fast, local)
+                        research, verify, fast, local, researched)
 
 
 def _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, first_rigid, research, local):
@@ -671,7 +671,7 @@ def _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, first_rigid, resear
     phi = np.array(phi, dtype=float)  # the kernel works on it in place
     out = _kernels.roll_solve(L.kt, R.kt, _KERNEL_PARAMS, np.ascontiguousarray(y, dtype=float), phi, lo, hi,
                               float(tolerance), float(tol_f), bool(first_rigid), mode[0], mode[1], research is False,
-                              bool(local), LOCAL_ROLL_STEP, STALL_RATIO)
+                              bool(local), LOCAL_ROLL_STEP, STALL_RATIO, research is False)
     status = int(out[-1])
     if status >= 0:  # a full search found no rail below a wheel (the numpy engine's error)
         side, row = (L, status) if status < n else (R, status - n)
@@ -681,20 +681,23 @@ def _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, first_rigid, resear
             "rail origin offset")
     if status <= -2:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at y = {y[-2 - status]:.4f} mm")
-    return phi, out[-2], _SideState(*out[0:8]), _SideState(*out[8:16]), out[-3]
+    # the rows not searched at their converged roll have been searched there by the kernel
+    return phi, out[-2], _SideState(*out[0:8]), _SideState(*out[8:16]), out[-3], research is False
 
 
 def _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f, first_rigid, research, local):
     """The initial state and the roll iteration of :func:`_solve`, vectorised over the rows.
 
-    Returns ``(phi, phi_full, left state, right state, searched)``."""
+    Returns ``(phi, phi_full, left state, right state, searched, researched)``; ``researched``:
+    the rows not ``searched`` have already been searched around their candidates at the
+    converged roll (False here: :func:`_solve_after` does it)."""
     L, R = sides
     n = y.size
     phi0 = None if first_rigid else phi
     sl = _solve_side(L, y, phi, tolerance)
     sr_ = _solve_side(R, y, phi, tolerance)
     if not roll:
-        return phi, phi, sl, sr_, np.ones(n, dtype=bool)
+        return phi, phi, sl, sr_, np.ones(n, dtype=bool), False
     phi_full = phi.copy()  # roll at each row's last full search
     if bracket is None:
         lo, hi = np.full(n, -0.1), np.full(n, 0.1)
@@ -772,23 +775,23 @@ def _roll_numpy(sides, y, phi, roll, bracket, tolerance, tol_f, first_rigid, res
         cur_l, cur_r = _concat(parts_l), _concat(parts_r)
     else:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at {active.size} shift(s), e.g. y = {y[active[0]]:.4f} mm")
-    return phi, phi_full, sl, sr_, searched
+    return phi, phi_full, sl, sr_, searched, False
 
 
 def _solve_after(sides, y, tolerance, phi, phi_full, sl, sr_, searched, bracket, depth, roll_tol, tol_f, research,
-                 verify, fast, local):
+                 verify, fast, local, researched=False):
     """The steps of :func:`_solve` after the roll iteration: the search at the converged roll
-    (measured profiles), the unconverged rows, and the check for a lower basin."""
+    (measured profiles; already made where ``researched``), the unconverged rows, and the
+    check for a lower basin."""
     L, R = sides
     n = y.size
     if research is False and not searched.all():
         # the search around the candidates at the converged roll (measured profiles)
         rows = np.flatnonzero(~searched)
-        l2 = _solve_side(L, y[rows], phi[rows], tolerance, sl.take(rows), True)
-        r2 = _solve_side(R, y[rows], phi[rows], tolerance, sr_.take(rows), True)
-        sl.put(rows, l2)
-        sr_.put(rows, r2)
-        again = np.abs(r2.delta - l2.delta) >= tol_f
+        if not researched:
+            sl.put(rows, _solve_side(L, y[rows], phi[rows], tolerance, sl.take(rows), True))
+            sr_.put(rows, _solve_side(R, y[rows], phi[rows], tolerance, sr_.take(rows), True))
+        again = np.abs(sr_.delta[rows] - sl.delta[rows]) >= tol_f
         if again.any():
             rows = rows[again]
             b = None if bracket is None else (bracket[0][rows], bracket[1][rows])
