@@ -60,8 +60,13 @@ def chosen():
 
 
 @contextlib.contextmanager
-def use(name):
-    """Run the enclosed contact searches with the engine ``name`` (``None``: no change)."""
+def use(name, default=None):
+    """Run the enclosed contact searches with the engine ``name`` (``None``: no change).
+
+    ``default``: the engine when neither ``name``, an enclosing :func:`use` nor
+    ``WRPROFILE_CONTACT_ENGINE`` gives one (the CLI's per-command default)."""
+    if name is None and default is not None and not (_CHOSEN.get() or os.environ.get("WRPROFILE_CONTACT_ENGINE")):
+        name = default
     token = _CHOSEN.set(check(name)) if name is not None else None
     try:
         yield

@@ -5,14 +5,14 @@ The functions here are the loops of :func:`wrprofile.contact._solve_side` and
 wrprofile[fast]``).  They repeat the numpy implementation step for step — the same
 coarse grid, local minima, basin merging, fine grid and parabola, the same Newton steps
 on the same cubic pieces, the same interpolation (``np.interp``) — so both engines give
-the same numbers (``tests/test_kernels.py`` compares them to 1e-9 mm; in practice they
-agree to the last bits).  What changes is the cost: the numpy engine makes one pass over
+the same numbers (``tests/test_kernels.py`` compares them to 1e-8 mm and radii to 1e-7
+relative; they differ in the last bits of the arithmetic).  What changes is the cost: the numpy engine makes one pass over
 all rows per array operation (a few microseconds each, about 2 ms per one-side search
 whatever the row count), this one runs each row's search and polish in one loop.
 
 Which engine runs is chosen in :mod:`wrprofile.contact` (``engine=`` /
 ``WRPROFILE_CONTACT_ENGINE``, ``docs/contact.md`` "Engines").  Nothing here is imported unless the
-compiled engine is asked for: importing numba costs about 0.5 s.
+compiled engine is asked for: importing numba costs about 0.3 s, loading the cached kernels about 0.2 s more.
 
 Sources: the method is that of ``wrprofile.contact`` (``docs/contact.md`` §2); nothing
 here is a new formula.
@@ -23,8 +23,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# the constants of wrprofile.contact (passed in, not imported, so that contact.py stays the
-# one place they are set; see _side_tables)
+# Arguments.  ``T``, the tables of one side (``contact._kernel_tables``): 0 sign, 1 e, 2 r0 [mm],
+# 3 rail table spacing [mm], 4/5 wheel/rail arc length [mm], 6 coarse step [mm], 7 sr_lo [mm],
+# 8-10 coarse u, zw, s, 11-13 wheel table sw, u, zw, 14/15 rail table y, s, 16/17 padded rail z
+# and its differences, 18-20 and 21-23 the wheel's and the rail's jet tables (breakpoints, inner
+# breakpoints, complex coefficients), 24 sr_hi [mm].  ``P``, the constants of wrprofile.contact
+# (passed in, not imported, so that contact.py stays the one place they are set;
+# ``contact._KERNEL_PARAMS``): 0 COARSE_MARGIN, 1 MERGE_DISTANCE, 2 COARSE_STEP, 3 FINE_STEP,
+# 4 fine half-width in steps, 5 POLISH_TOL, 6 POLISH_STEP_TOL, 7 LOCAL_COARSE, 8 EDGE_MARGIN,
+# 9 MAX_CANDIDATES, 10 SLICE_SLACK, 11 SLICE_LEVER.
 _OPTS = dict(cache=True, error_model="numpy", nogil=True)
 
 
@@ -117,12 +124,10 @@ def _gap(T, u, zw, y, c, s):
 
 @njit(**_OPTS)
 def gaps(T, u, zw, y, c, s):
-    """``contact._gap`` on 2-D arrays of one shape (broadcast views welcome)."""
-    n, m = u.shape
-    out = np.empty((n, m))
-    for r in range(n):
-        for k in range(m):
-            out[r, k] = _gap(T, u[r, k], zw[r, k], y[r, k], c[r, k], s[r, k])
+    """``contact._gap`` on 1-D arrays of one length."""
+    out = np.empty(u.size)
+    for k in range(u.size):
+        out[k] = _gap(T, u[k], zw[k], y[k], c[k], s[k])
     return out
 
 
@@ -250,10 +255,10 @@ def _ends(T, y, c, s):
 
 
 @njit(**_OPTS)
-def _bounds(T, lo, hi, smax):
+def _bounds(T, P, lo, hi, smax):
     """(start, stop) of the coarse points within ``lo ... hi`` plus the margin for the roll."""
     u_c = T[8]
-    margin = 3.0 + 40.0 * smax
+    margin = P[10] + P[11] * smax
     lo -= margin
     hi += margin
     i0 = np.searchsorted(u_c, lo)
@@ -265,7 +270,7 @@ def _bounds(T, lo, hi, smax):
 
 
 @njit(**_OPTS)
-def _coarse_bounds(T, y, c, s):
+def _coarse_bounds(T, P, y, c, s):
     """``contact._coarse_slice``: (start, stop) of the coarse points that can touch at any row."""
     smax = 0.0
     lo, hi = np.inf, -np.inf
@@ -273,15 +278,15 @@ def _coarse_bounds(T, y, c, s):
         smax = max(smax, abs(s[r]))
         a, b = _ends(T, y[r], c[r], s[r])
         lo, hi = min(lo, a), max(hi, b)
-    return _bounds(T, lo, hi, smax)
+    return _bounds(T, P, lo, hi, smax)
 
 
 @njit(**_OPTS)
-def _row_bounds(T, y, c, s):
+def _row_bounds(T, P, y, c, s):
     """:func:`_coarse_bounds` for one row: the coarse points outside lie off the rail (their
     gap is +inf), so the search over these finds what the search over the batch's finds."""
     a, b = _ends(T, y, c, s)
-    return _bounds(T, a, b, abs(s))
+    return _bounds(T, P, a, b, abs(s))
 
 
 @njit(**_OPTS)
@@ -424,7 +429,7 @@ def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
     edge = np.zeros(n, dtype=np.bool_)
     i0 = i1 = 0
     if mode == 0:
-        i0, i1 = _coarse_bounds(T, y, np.cos(phi), np.sin(phi))
+        i0, i1 = _coarse_bounds(T, P, y, np.cos(phi), np.sin(phi))
     for r in range(n):
         c, s = np.cos(phi[r]), np.sin(phi[r])
         if not _side_row(T, P, r, y[r], c, s, tolerance, mode, i0, i1, sw, sr, keep, gap, delta, ddelta, prim, edge):
@@ -434,9 +439,9 @@ def solve_side(T, P, y, phi, tolerance, prev_sw, prev_sr, prev_keep, mode):
 
 @njit(**_OPTS)
 def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l, mode_r, unsearch, local,
-               local_step, stall_ratio, research_after):
-    """The roll iteration of ``contact._solve`` (its loop; the re-solves after it stay in
-    Python), row by row: safeguarded Newton on ``f(φ) = δ_R - δ_L`` with Illinois regula
+               local_step, stall_ratio):
+    """The roll iteration of ``contact._solve`` (its loop and the search at the converged roll;
+    the re-solves after it stay in Python), row by row: safeguarded Newton on ``f(φ) = δ_R - δ_L`` with Illinois regula
     falsi inside the bracket ``[lo, hi]``, the same steps and decisions per row as the
     vectorised loop, so each row's iterates are the numpy engine's.
 
@@ -444,9 +449,9 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
     result); ``first_rigid``: the first step with the rigid-rotation derivative only
     (no start given); ``mode_l``/``mode_r``: the :func:`_side_row` mode of the steps that
     only follow the candidates (1 or 2); ``unsearch``: those steps leave the row
-    "not searched"; ``research_after``: such rows are then searched around their candidates
-    at the converged roll (mode 1, as ``contact._solve_after`` does); ``local``: small steps
-    follow the candidates at all.
+    "not searched", and such a row is then searched around its candidates at its converged
+    roll (mode 1, as ``contact._solve_after`` does for the numpy engine); ``local``: small
+    steps follow the candidates at all.
 
     Returns the two side states (delta, ddelta, sw, sr, keep, gap, primary, edge each),
     ``searched``, ``phi_full`` (the roll of each row's last full search) and a status:
@@ -465,8 +470,8 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
     phi_full = phi.copy()
     # the first state: a full search of all rows at their start (bounds over all rows)
     c0, s0 = np.cos(phi), np.sin(phi)
-    a0, a1 = _coarse_bounds(TL, y, c0, s0)
-    b0, b1 = _coarse_bounds(TR, y, c0, s0)
+    a0, a1 = _coarse_bounds(TL, P, y, c0, s0)
+    b0, b1 = _coarse_bounds(TR, P, y, c0, s0)
     for r in range(n):
         if not _side_row(TL, P, r, y[r], c0[r], s0[r], tolerance, 0, a0, a1, swl, srl, keepl, gapl, dl, ddl, priml,
                          edgel):
@@ -538,7 +543,7 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
                 mode = (mode_l if side == 0 else mode_r) if small else 0
                 i0 = i1 = 0
                 if mode == 0:
-                    i0, i1 = _row_bounds(T, y[r], c, s)
+                    i0, i1 = _row_bounds(T, P, y[r], c, s)
                 if not _side_row(T, P, r, y[r], c, s, tolerance, mode, i0, i1, st[0], st[1], st[2], st[3], st[4],
                                  st[5], st[6], st[7]):
                     return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, \
@@ -547,7 +552,7 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
         if not converged:
             return dl, ddl, swl, srl, keepl, gapl, priml, edgel, dr, ddr, swr, srr, keepr, gapr, primr, edger, \
                 searched, phi_full, -2 - r
-        if research_after and not searched[r]:
+        if unsearch and not searched[r]:
             # contact._solve_after's search around the candidates at the converged roll (mode 1
             # on both sides; ``searched`` is returned as the loop left it, for the caller's check)
             c, s = np.cos(phi[r]), np.sin(phi[r])
@@ -561,13 +566,13 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
 
 
 @njit(**_OPTS)
-def coarse_delta(T, y, phi):
+def coarse_delta(T, P, y, phi):
     """``contact._coarse_delta``: the smallest coarse-grid gap per row [mm]."""
     u_c, zw_c = T[8], T[9]
     c, s = np.cos(phi), np.sin(phi)
     out = np.empty(y.size)
     for r in range(y.size):
-        i0, i1 = _row_bounds(T, y[r], c[r], s[r])
+        i0, i1 = _row_bounds(T, P, y[r], c[r], s[r])
         g = np.inf
         for k in range(i0, i1):
             g = min(g, _gap(T, u_c[k], zw_c[k], y[r], c[r], s[r]))

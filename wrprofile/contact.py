@@ -104,6 +104,11 @@ _WHEEL_TABLE = 0.02  # [mm] spacing of the wheel lookup table (the polish makes 
 _SIDES = ("left", "right")
 _SEED_STRIDE = 20
 LOCAL_COARSE = 2  # coarse points either side of a known candidate searched again
+# the coarse points searched reach this far beyond the wheel points above the rail's ends with the
+# wheelset centre at z = 0: SLICE_SLACK plus SLICE_LEVER × |sin φ|, the lateral offset of a wheel
+# point up to 40 mm from the rolling circle under the roll (flange height 28-36 mm) [mm]
+SLICE_SLACK = 3.0  # [mm]
+SLICE_LEVER = 40.0  # [mm]
 
 
 # ---------------------------------------------------------------------- geometry per side
@@ -190,13 +195,14 @@ def _side_with(sd: _Side, **changes) -> _Side:
     return out if sd.kt is None else replace(out, kt=_kernel_tables(out))
 
 
-#: Parameters of the compiled kernels (wrprofile._kernels), in the order they index them.
+#: Parameters of the compiled kernels, in the order they index them (``P`` in wrprofile._kernels).
 _KERNEL_PARAMS = np.array([COARSE_MARGIN, MERGE_DISTANCE, COARSE_STEP, FINE_STEP, round(FINE_REACH / FINE_STEP),
-                           POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN, MAX_CANDIDATES])
+                           POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN, MAX_CANDIDATES, SLICE_SLACK,
+                           SLICE_LEVER])
 
 
 def _kernel_tables(sd: _Side) -> tuple:
-    """The side's tables in the order the compiled kernels index them (wrprofile._kernels)."""
+    """The side's tables in the order the compiled kernels index them (``T`` in wrprofile._kernels)."""
     f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
     wx, wi, wK = sd.wjet
     rx, ri, rK = sd.rjet
@@ -288,11 +294,8 @@ def _gap(sd: _Side, u, zw, y, c, s):
     if sd.kt is not None:
         from wrprofile import _kernels
 
-        arrays = [np.asarray(a, dtype=float) for a in (u, zw, y, c, s)]
-        shape = np.broadcast_shapes(*(a.shape for a in arrays))
-        two = [np.broadcast_to(a, shape) for a in arrays]
-        two = [a.reshape(1, -1) if a.ndim < 2 else a.reshape(-1, shape[-1]) for a in two]
-        return _kernels.gaps(sd.kt, *two).reshape(shape)
+        shape = np.broadcast_shapes(*(np.shape(a) for a in (u, zw, y, c, s)))
+        return _kernels.gaps(sd.kt, *_flat_broadcast(u, zw, y, c, s)).reshape(shape)
     Y = sd.sign * (sd.e + u)
     Z = sd.r0 + zw
     x = (sd.sign * (y + Y * c - Z * s) - sd.yr_tab[0]) * (1.0 / _DENSE)
@@ -304,7 +307,7 @@ def _gap(sd: _Side, u, zw, y, c, s):
 
 def _coarse_slice(sd: _Side, y, c, s) -> slice:
     """The coarse wheel points that can lie above the rail for any of the shifts."""
-    margin = 3.0 + 40.0 * float(np.max(np.abs(s)))  # flange height * roll, plus slack [mm]
+    margin = SLICE_SLACK + SLICE_LEVER * float(np.max(np.abs(s)))
     ends = []
     for yr in (sd.sign * sd.yr_tab[0], sd.sign * sd.yr_tab[-1]):
         # y_t = y + sign (e + u) c - (r0 + z) s  solved for u with z = 0
@@ -328,11 +331,7 @@ def _candidates(sd: _Side, y, c, s, tolerance):
     finite = np.isfinite(g)
     gmin = np.min(g, axis=1)
     if not np.all(np.isfinite(gmin)):
-        i = int(np.flatnonzero(~np.isfinite(gmin))[0])
-        raise NoContactError(
-            f"{sd.name} wheel {sd.wheel.label} and rail {sd.rail.label} never touch at shift y = {y[i]:.4f} mm: "
-            "no rail lies below the wheel; check the gauge, flange-back spacing and rail origin offset"
-        )
+        raise _no_contact(sd, y[int(np.flatnonzero(~np.isfinite(gmin))[0])])
     # local minima (ends count against +inf outside), within the margin of the row minimum
     local = np.zeros((n, m), dtype=bool)
     local[:, 1:-1] = (g[:, 1:-1] < g[:, :-2]) & (g[:, 1:-1] <= g[:, 2:])
@@ -508,8 +507,7 @@ class _SideState:
     edge: np.ndarray  # (n,) primary contact at the end of the data
 
     def take(self, rows) -> "_SideState":
-        return _SideState(self.delta[rows], self.ddelta[rows], self.sw[rows], self.sr[rows], self.keep[rows],
-                          self.gap[rows], self.primary[rows], self.edge[rows])
+        return _SideState(*(getattr(self, name)[rows] for name in _STATE_FIELDS))
 
     def put(self, rows, other: "_SideState") -> None:
         for name in _STATE_FIELDS:
@@ -612,11 +610,15 @@ def _solve_side_compiled(sd: _Side, y, phi, tolerance, prev, research) -> _SideS
     delta, ddelta, sw, sr, keep, gap, prim, edge, bad = _kernels.solve_side(
         sd.kt, _KERNEL_PARAMS, y, phi, float(tolerance), psw, psr, pkeep, mode)
     if bad >= 0:
-        raise NoContactError(
-            f"{sd.name} wheel {sd.wheel.label} and rail {sd.rail.label} never touch at shift y = {y[bad]:.4f} mm: "
-            "no rail lies below the wheel; check the gauge, flange-back spacing and rail origin offset"
-        )
+        raise _no_contact(sd, y[bad])
     return _SideState(delta, ddelta, sw, sr, keep, gap, prim, edge)
+
+
+def _no_contact(sd: _Side, y: float) -> NoContactError:
+    """The error for a shift ``y`` [mm] with no rail below the wheel of side ``sd``."""
+    return NoContactError(
+        f"{sd.name} wheel {sd.wheel.label} and rail {sd.rail.label} never touch at shift y = {y:.4f} mm: "
+        "no rail lies below the wheel; check the gauge, flange-back spacing and rail origin offset")
 
 
 _NO_PREV = (np.zeros((1, MAX_CANDIDATES)), np.zeros((1, MAX_CANDIDATES), dtype=bool))
@@ -671,14 +673,11 @@ def _roll_compiled(sides, y, phi, bracket, tolerance, tol_f, first_rigid, resear
     phi = np.array(phi, dtype=float)  # the kernel works on it in place
     out = _kernels.roll_solve(L.kt, R.kt, _KERNEL_PARAMS, np.ascontiguousarray(y, dtype=float), phi, lo, hi,
                               float(tolerance), float(tol_f), bool(first_rigid), mode[0], mode[1], research is False,
-                              bool(local), LOCAL_ROLL_STEP, STALL_RATIO, research is False)
+                              bool(local), LOCAL_ROLL_STEP, STALL_RATIO)
     status = int(out[-1])
     if status >= 0:  # a full search found no rail below a wheel (the numpy engine's error)
         side, row = (L, status) if status < n else (R, status - n)
-        raise NoContactError(
-            f"{side.name} wheel {side.wheel.label} and rail {side.rail.label} never touch at shift "
-            f"y = {y[row]:.4f} mm: no rail lies below the wheel; check the gauge, flange-back spacing and "
-            "rail origin offset")
+        raise _no_contact(side, y[row])
     if status <= -2:  # pragma: no cover - Newton with regula falsi always converges
         raise ContactError(f"the roll angle did not converge at y = {y[-2 - status]:.4f} mm")
     # the rows not searched at their converged roll have been searched there by the kernel
@@ -1389,7 +1388,7 @@ def _coarse_delta(sd: _Side, y, phi) -> np.ndarray:
     if sd.kt is not None:
         from wrprofile import _kernels
 
-        return _kernels.coarse_delta(sd.kt, np.ascontiguousarray(y, dtype=float),
+        return _kernels.coarse_delta(sd.kt, _KERNEL_PARAMS, np.ascontiguousarray(y, dtype=float),
                                      np.ascontiguousarray(np.broadcast_to(phi, np.shape(y)), dtype=float))
     c, s = np.cos(phi), np.sin(phi)
     sl = _coarse_slice(sd, y, c, s)

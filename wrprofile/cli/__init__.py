@@ -225,9 +225,8 @@ def _main(argv: list[str] | None) -> int:
         from wrprofile import _engine
 
         # one pair: numpy (importing numba costs more than it saves); fleets: numba where installed
-        engine = getattr(args, "contact_engine", None) or os.environ.get("WRPROFILE_CONTACT_ENGINE") \
-            or getattr(args, "contact_engine_default", "numpy")
-        with _engine.use(engine), \
+        with _engine.use(getattr(args, "contact_engine", None), default=getattr(args, "contact_engine_default",
+                                                                                "numpy")), \
                 contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
             return int(args.func(args) or 0)
     except WrProfileError as exc:

@@ -8,7 +8,8 @@ import os
 import sys
 
 from wrprofile.assembly import DEFAULTS
-from wrprofile.cli._pair import _smoothing_arg, add_engine_argument, inclination_from_args, parse_range, rail_position_from_args
+from wrprofile.cli._pair import (_smoothing_arg, add_engine_argument, inclination_from_args, parse_range,
+                                 rail_position_from_args)
 from wrprofile.errors import SetupError
 
 EXIT_INTERRUPTED = {2: 130, 15: 143}  # 128 + signal number (SIGINT, SIGTERM)
@@ -97,7 +98,7 @@ def _options(args):
                         contact_engine=args.contact_engine), rails
 
 
-def _check_pairs_up_front(options, rails) -> None:
+def _check_pairs_up_front(options, rails, scheduler=None) -> None:
     """Every option error before any work: the rails and the setup are built once here (exit 2)."""
     from wrprofile.assembly import Setup, lateral_play
     from wrprofile.batch import _rail, with_contact_engine
@@ -106,7 +107,7 @@ def _check_pairs_up_front(options, rails) -> None:
     from wrprofile.standards import standard_profile
 
     shift_grid(*options.shifts)
-    with_contact_engine(options)  # numba asked for and not installed: refused here
+    with_contact_engine(options, scheduler)  # numba asked for and not installed here: refused
     wheel = standard_profile("S1002")
     for r in rails:
         try:
@@ -151,7 +152,7 @@ def run(args) -> int:
         pair_list = None
         total = len(paths) * len(rails) if mode == "product" else len(paths)
         rails_checked = rails
-    _check_pairs_up_front(options, rails_checked)
+    _check_pairs_up_front(options, rails_checked, args.scheduler)
     _warm_up()
 
     from wrprofile.batch import fleet_metadata
