@@ -195,19 +195,21 @@ def test_fleet_rows_are_the_same_with_either_engine(tmp_path):
         FleetOptions(contact_engine="gpu")
 
 
-def test_the_equilibrium_scan_bound_changes_nothing(shared_data, monkeypatch):
-    """The roll scan skips the shifts its upper bound rules out (contact._scan_suspects); scanning
-    every shift gives the same table, bit for bit (Car7216 on 60E1: steep worn flanks, several
-    equilibria possible, jumps located by subdivision)."""
+@pytest.mark.parametrize("engine", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_the_equilibrium_scan_bound_changes_nothing(shared_data, monkeypatch, engine):
+    """The roll scan skips the shifts (and, compiled, the roll angles) its upper bound rules
+    out (contact._scan_suspects, _kernels.lowest_scan); with a threshold of -inf nothing is
+    skipped, and the table is the same, bit for bit (Car7216 on 60E1: steep worn flanks,
+    several equilibria possible, jumps located by subdivision)."""
     from wrprofile import contact
 
     setup = _pairs(shared_data)["Car7216/60E1"]
     y = np.round(np.arange(-80, 81) * 0.1, 10)
-    pruned = contact_table(setup, y)
+    pruned = contact_table(setup, y, engine=engine)
     scanned = []
-    monkeypatch.setattr(contact, "_scan_suspects",
-                        lambda sides, y, *a: scanned.append(y.size) or np.arange(y.size))
-    full = contact_table(setup, y)
+    monkeypatch.setattr(contact, "_scan_threshold",
+                        lambda sl, sr: scanned.append(sl.delta.size) or np.full(sl.delta.size, -np.inf))
+    full = contact_table(setup, y, engine=engine)
     assert scanned, "the pair must go through the equilibrium scan"
     ca, cb = pruned.column_arrays(), full.column_arrays()
     for name in ca:

@@ -602,19 +602,47 @@ def _descend(T, i, y, c, s):
 
 
 @njit(**_OPTS)
-def scan_top(TL, TR, y, phi, offsets, q0, kl, kr):
-    """An upper bound of ``max_q min(δ_L, δ_R)`` over the roll scan of ``contact._lowest_equilibrium``
-    (coarse grid), per row.
+def _coarse_min(T, P, y, c, s):
+    """The smallest coarse-grid gap of one row (:func:`coarse_delta`'s loop) [mm]."""
+    u_c, zw_c = T[8], T[9]
+    i0, i1 = _row_bounds(T, P, y, c, s)
+    g = np.inf
+    for k in range(i0, i1):
+        g = min(g, _gap(T, u_c[k], zw_c[k], y, c, s))
+    return g
 
-    Each side's contact is followed from its coarse point ``kl``/``kr`` at the scan's centre
-    ``q0`` outwards, one roll angle at a time, by descending to the lowest neighbouring coarse
-    point: every gap found is that of a coarse point, so it bounds the coarse ``δ`` from above,
-    and following the moving contact keeps the bound close to it (``contact._scan_suspects``).
+
+@njit(**_OPTS)
+def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
+    """The roll scan of ``contact._lowest_equilibrium`` with its bounds, per row.
+
+    First a bound per roll angle, found by following each side's contact from its coarse
+    point ``kl``/``kr`` at the scan's centre ``q0`` outwards one angle at a time, descending
+    to the lowest neighbouring coarse point (:func:`_descend`; every gap found is that of a
+    coarse point, so it bounds the coarse ``δ`` from above, and following the moving contact
+    keeps it close), ``B_q >= min(δ_L, δ_R)`` at angle
+    ``q``: a row whose ``max_q B_q`` stays at or below ``thr`` (``g_cur + 2 COARSE_MARGIN``)
+    cannot move and is not scanned.  In the others only the cells ``[q, q + 1]`` with
+    ``max(B_q, B_q+1) > thr`` are evaluated on the coarse grid: the wheelset height at a
+    stable crossing, ``gc``, lies between ``g_q`` and ``g_q+1``, so no other cell can hold a
+    crossing above ``thr``, and the highest such crossing (the only one the caller acts on)
+    is that of the full scan, value and index.  A row where a bound is not finite (a wheel
+    off its rail at some angle) is scanned in full; one where a scanned gap is not finite is
+    returned as -2, for the caller's array scan (numpy's NaN rules).
+
+    Returns per row the index of the cell with the highest stable crossing (-1 where the
+    row was not scanned or has none, -2 see above) and its height ``gc`` [mm].
     """
     n, m = y.size, offsets.size
-    top = np.empty(n)
+    best = np.full(n, -1, dtype=np.intp)
+    gbest = np.full(n, -np.inf)
+    B = np.empty(m)
+    dl = np.empty(m)
+    dr = np.empty(m)
+    done = np.zeros(m, dtype=np.bool_)
     for r in range(n):
-        best = -np.inf
+        full = False
+        top = -np.inf
         for d in range(2):
             step = 1 if d == 0 else -1
             il, ir = kl[r], kr[r]
@@ -624,10 +652,39 @@ def scan_top(TL, TR, y, phi, offsets, q0, kl, kr):
                 c, s = np.cos(p), np.sin(p)
                 il, gl = _descend(TL, il, y[r], c, s)
                 ir, gr = _descend(TR, ir, y[r], c, s)
+                if not (np.isfinite(gl) and np.isfinite(gr)):
+                    full = True
                 b = min(gl, gr)
                 if np.isnan(b):
                     b = np.inf
-                best = max(best, b)
+                B[q] = b
+                top = max(top, b)
                 q += step
-        top[r] = best
-    return top
+        if top + 1e-9 <= thr[r]:
+            continue
+        done[:] = False
+        bi, bg = -1, -np.inf
+        for q in range(m - 1):
+            if not (full or max(B[q], B[q + 1]) + 1e-9 > thr[r]):
+                continue
+            for j in range(q, q + 2):
+                if not done[j]:
+                    p = phi[r] + offsets[j]
+                    c, s = np.cos(p), np.sin(p)
+                    dl[j] = _coarse_min(TL, P, y[r], c, s)
+                    dr[j] = _coarse_min(TR, P, y[r], c, s)
+                    done[j] = True
+                    if not (np.isfinite(dl[j]) and np.isfinite(dr[j])):
+                        bi = -2
+            if bi == -2:
+                break
+            f0, f1 = dr[q] - dl[q], dr[q + 1] - dl[q + 1]
+            if not (f0 > 0 and f1 <= 0):
+                continue
+            g0, g1 = min(dl[q], dr[q]), min(dl[q + 1], dr[q + 1])
+            t = _clip(f0 / (f0 - f1), 0.0, 1.0)
+            gc = g0 + t * (g1 - g0)
+            if gc > bg:  # np.argmax: the first of equal values (all finite here)
+                bi, bg = q, gc
+        best[r], gbest[r] = bi, bg
+    return best, gbest

@@ -1396,42 +1396,66 @@ def _coarse_delta(sd: _Side, y, phi) -> np.ndarray:
     return np.min(g, axis=1)
 
 
-def _scan_suspects(sides, y, phi, sl, sr) -> np.ndarray:
+def _scan_threshold(sl, sr) -> np.ndarray:
+    """The wheelset height a crossing of the roll scan must exceed to move a row (the
+    pruning level of :func:`_scan_suspects` and the compiled scan) [mm]."""
+    return np.minimum(sl.delta, sr.delta) + 2 * COARSE_MARGIN
+
+
+def _scan_near(sides, sl, sr) -> list:
+    """Per side, the coarse point nearest to each row's primary contact."""
+    rows = np.arange(sl.delta.size)
+    near = []
+    for sd, st in zip(sides, (sl, sr)):
+        sw = st.sw[rows, st.primary]
+        near.append(_clip(np.rint((sw - sd.s_coarse[0]) / sd.coarse_step), 0, sd.s_coarse.size - 1).astype(np.intp))
+    return near
+
+
+def _scan_suspects(sides, y, phi, sl, sr, thr) -> np.ndarray:
     """The shifts whose roll scan in :func:`_lowest_equilibrium` can move the solution.
 
     A row moves only where the wheelset height at a stable crossing of the scan,
     ``gc <= max(g_q, g_q+1)`` with ``g = min(δ_L, δ_R)`` on the coarse grid, exceeds the
-    current one by ``2 COARSE_MARGIN``.  Each coarse ``δ`` is a minimum over the coarse points,
-    so the gap at any one of them bounds it from above: with the coarse point nearest to each
-    wheel's contact, ``B_q = min(g_L(q), g_R(q)) >= g_q``, and a row whose ``max_q B_q`` stays
-    below the threshold cannot move.  Skipping it changes nothing (the same rows move, to the
-    same roots); it replaces 65 × 2 coarse searches per shift by 65 × 2 gap values.
+    current one by ``2 COARSE_MARGIN`` (``thr``, :func:`_scan_threshold`).  Each coarse ``δ``
+    is a minimum over the coarse points, so the gap at any one of them bounds it from above:
+    with the coarse point nearest to each wheel's contact, ``B_q = min(g_L(q), g_R(q)) >= g_q``,
+    and a row whose ``max_q B_q`` stays below the threshold cannot move.  Skipping it changes
+    nothing (the same rows move, to the same roots); it replaces 65 × 2 coarse searches per
+    shift by 65 × 2 gap values.  (The compiled engine applies the bound per roll angle
+    inside its scan, ``_kernels.lowest_scan``.)
     """
-    L, R = sides
-    rows = np.arange(y.size)
-    near = []
-    for sd, st in ((L, sl), (R, sr)):
-        sw = st.sw[rows, st.primary]
-        near.append(_clip(np.rint((sw - sd.s_coarse[0]) / sd.coarse_step), 0, sd.s_coarse.size - 1).astype(np.intp))
-    if L.kt is not None and R.kt is not None:
-        # the compiled engine follows each contact along the scan (a tighter bound, so fewer
-        # shifts are scanned; the tables are the same whichever valid bound decides)
-        from wrprofile import _kernels
-
-        top = _kernels.scan_top(L.kt, R.kt, np.ascontiguousarray(y, dtype=float), np.ascontiguousarray(phi),
-                                ROLL_SCAN, ROLL_SCAN.size // 2, near[0], near[1])
-    else:
-        P = phi[:, None] + ROLL_SCAN[None, :]
-        c, s = np.cos(P), np.sin(P)
-        bound = None
-        for sd, k in zip(sides, near):
-            g = _gap(sd, sd.u_coarse[k][:, None], sd.zw_coarse[k][:, None], y[:, None], c, s)
-            bound = g if bound is None else np.minimum(bound, g)
-        with np.errstate(invalid="ignore"):
-            top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
-    g_cur = np.minimum(sl.delta, sr.delta)
+    near = _scan_near(sides, sl, sr)
+    P = phi[:, None] + ROLL_SCAN[None, :]
+    c, s = np.cos(P), np.sin(P)
+    bound = None
+    for sd, k in zip(sides, near):
+        g = _gap(sd, sd.u_coarse[k][:, None], sd.zw_coarse[k][:, None], y[:, None], c, s)
+        bound = g if bound is None else np.minimum(bound, g)
+    with np.errstate(invalid="ignore"):
+        top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
     # (+1e-9: the linear interpolation of gc may exceed max(g_q, g_q+1) by rounding)
-    return np.flatnonzero(~(top + 1e-9 <= g_cur + 2 * COARSE_MARGIN))
+    return np.flatnonzero(~(top + 1e-9 <= thr))
+
+
+def _scan_cells(sides, y, phi):
+    """The roll scan over ``ROLL_SCAN`` on the coarse grid, per row: the cell of the highest
+    stable crossing of ``f = δ_R - δ_L`` (-1 where there is none) and its wheelset height
+    ``gc`` (linear in the cell) [mm]."""
+    L, R = sides
+    P = phi[:, None] + ROLL_SCAN[None, :]
+    Y = np.repeat(y, ROLL_SCAN.size)
+    dl = _coarse_delta(L, Y, P.ravel()).reshape(P.shape)
+    dr = _coarse_delta(R, Y, P.ravel()).reshape(P.shape)
+    f, g = dr - dl, np.minimum(dl, dr)
+    stable = (f[:, :-1] > 0) & (f[:, 1:] <= 0)
+    # height of the wheelset at each stable crossing (linear in the cell)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(f[:, :-1] / (f[:, :-1] - f[:, 1:]), 0.0, 1.0)
+    gc = np.where(stable, g[:, :-1] + t * (g[:, 1:] - g[:, :-1]), -np.inf)
+    best = np.argmax(gc, axis=1)
+    gcb = gc[np.arange(y.size), best]
+    return np.where(np.isfinite(gcb), best, -1), gcb
 
 
 def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
@@ -1446,27 +1470,36 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     solved again inside that bracket.  Without steep flanks nothing is scanned.
     """
     L, R = sides
-    suspect = _scan_suspects(sides, y, phi, sl, sr)
+    thr = _scan_threshold(sl, sr)
+    if L.kt is not None and R.kt is not None:
+        # the compiled scan bounds each roll angle and evaluates only the cells that can
+        # move a row (the same cells and heights decide as in the full scan)
+        from wrprofile import _kernels
+
+        near = _scan_near(sides, sl, sr)
+        best, gcb = _kernels.lowest_scan(L.kt, R.kt, _KERNEL_PARAMS, np.ascontiguousarray(y, dtype=float),
+                                         np.ascontiguousarray(phi), ROLL_SCAN, ROLL_SCAN.size // 2, near[0],
+                                         near[1], np.ascontiguousarray(thr))
+        redo = np.flatnonzero(best == -2)  # a gap off the rail: numpy's rules decide
+        if redo.size:
+            best[redo], gcb[redo] = _scan_cells(sides, y[redo], phi[redo])
+        suspect = np.flatnonzero(best >= 0)
+        best, gcb = best[suspect], gcb[suspect]
+    else:
+        suspect = _scan_suspects(sides, y, phi, sl, sr, thr)
+        if suspect.size == 0:
+            return phi, sl, sr
+        best, gcb = _scan_cells(sides, y[suspect], phi[suspect])
     if suspect.size == 0:
         return phi, sl, sr
-    P = phi[suspect, None] + ROLL_SCAN[None, :]
-    Y = np.repeat(y[suspect], ROLL_SCAN.size)
-    dl = _coarse_delta(L, Y, P.ravel()).reshape(P.shape)
-    dr = _coarse_delta(R, Y, P.ravel()).reshape(P.shape)
-    f, g = dr - dl, np.minimum(dl, dr)
-    stable = (f[:, :-1] > 0) & (f[:, 1:] <= 0)
-    # height of the wheelset at each stable crossing (linear in the cell)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.clip(f[:, :-1] / (f[:, :-1] - f[:, 1:]), 0.0, 1.0)
-    gc = np.where(stable, g[:, :-1] + t * (g[:, 1:] - g[:, :-1]), -np.inf)
-    best = np.argmax(gc, axis=1)
-    has = np.isfinite(gc[np.arange(suspect.size), best])
-    lo, hi = P[np.arange(suspect.size), best], P[np.arange(suspect.size), best + 1]
+    has = best >= 0
+    b = np.maximum(best, 0)
+    lo, hi = phi[suspect] + ROLL_SCAN[b], phi[suspect] + ROLL_SCAN[b + 1]
     cur = phi[suspect]
     move = has & ((cur < lo - 1e-9) | (cur > hi + 1e-9))
     # the current root is kept unless the other one is clearly lower (beyond the coarse error)
     g_cur = np.minimum(sl.delta[suspect], sr.delta[suspect])
-    move &= gc[np.arange(suspect.size), best] > g_cur + 2 * COARSE_MARGIN
+    move &= gcb > g_cur + 2 * COARSE_MARGIN
     if not move.any():
         return phi, sl, sr
     rows = suspect[move]
