@@ -70,6 +70,25 @@ def _find(x, xp):
 
 
 @njit(**_OPTS)
+def _walk(x, xp, j):
+    """:func:`_find` for ``x`` at or above a point whose index was ``j``: the same index, found
+    by stepping up from ``j`` (``xp`` strictly increasing; a few steps on the fine grid
+    instead of a bisection)."""
+    n = xp.size
+    if x < xp[0]:
+        return -1
+    if x > xp[n - 1]:
+        return n
+    if x == xp[n - 1]:
+        return n - 1
+    if j < 0:
+        j = 0
+    while xp[j + 1] <= x:
+        j += 1
+    return j
+
+
+@njit(**_OPTS)
 def _at(j, x, xp, fp):
     """``np.interp(x, xp, fp)`` at the index ``j = _find(x, xp)`` (numpy's formula, NaN
     fallbacks included; numba's own ``np.interp`` costs 3.5 times more per scalar)."""
@@ -139,10 +158,11 @@ def _fine(T, P, sc, y, c, s):
     m = 2 * w + 1
     g = np.empty(m)
     sw = np.empty(m)
+    j = -1
     for k in range(m):
         a = _clip(sc + fine_step * (k - w), sw_tab[0], sw_tab[-1])
         sw[k] = a
-        j = _find(a, sw_tab)
+        j = _find(a, sw_tab) if k == 0 else _walk(a, sw_tab, j)  # a rises with k
         g[k] = _gap(T, _at(j, a, sw_tab, u_tab), _at(j, a, sw_tab, zw_tab), y, c, s)
     # np.argmin: the first minimum (a NaN wins, as in numpy)
     jbest = 0
