@@ -417,6 +417,16 @@ class Profile(Display):
                 (3.0 * y3 * t + 2.0 * y2) * t + y1, (3.0 * z3 * t + 2.0 * z2) * t + z1,
                 6.0 * y3 * t + 2.0 * y2, 6.0 * z3 * t + 2.0 * z2)
 
+    def _curve_yz(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """``(y, z)`` of :meth:`curve_jet` alone (the same pieces and arithmetic, so the same numbers)."""
+        x, inner, c = self._pp
+        s = np.asarray(s, dtype=float)
+        i = np.searchsorted(inner, s, side="right")
+        t = s - x[i]
+        k = c[i]
+        return (((k[..., 0] * t + k[..., 1]) * t + k[..., 2]) * t + k[..., 3],
+                ((k[..., 4] * t + k[..., 5]) * t + k[..., 6]) * t + k[..., 7])
+
     def resample(self, spacing: float) -> "Profile":
         """Points on the smooth curve at equal arc-length ``spacing`` [mm].
 
@@ -570,13 +580,13 @@ def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int =
     y0, z0, ty, tz, _, _ = profile.curve_jet(s)
     norm = np.hypot(ty, tz)
     ty, tz = ty / norm, tz / norm
-    yk, zk, *_ = profile.curve_jet(sk)
+    yk, zk = profile._curve_yz(sk)
     dy, dz = yk - y0[..., None], zk - z0[..., None]
     xi = dy * ty[..., None] + dz * tz[..., None]
     eta = -dy * tz[..., None] + dz * ty[..., None]
     # normal equations of eta = a xi^2 + b xi + c
     X = np.stack((xi * xi, xi, np.ones_like(xi)), axis=-1)
-    A = np.einsum("...ki,...kj->...ij", X, X)
+    A = np.swapaxes(X, -1, -2) @ X  # (matmul: a fifth of einsum's time here)
     r = np.einsum("...ki,...k->...i", X, eta)
     a, b, _ = np.moveaxis(np.linalg.solve(A, r[..., None])[..., 0], -1, 0)
     return 2.0 * a / (1.0 + b * b) ** 1.5
