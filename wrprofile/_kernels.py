@@ -640,7 +640,8 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
     point ``kl``/``kr`` at the scan's centre ``q0`` outwards one angle at a time, descending
     to the lowest neighbouring coarse point (:func:`_descend`; every gap found is that of a
     coarse point, so it bounds the coarse ``δ`` from above, and following the moving contact
-    keeps it close), ``B_q >= min(δ_L, δ_R)`` at angle
+    keeps it close; the descent is made only at the angles where the gaps at the points
+    followed so far do not already lie below ``thr``), ``B_q >= min(δ_L, δ_R)`` at angle
     ``q``: a row whose ``max_q B_q`` stays at or below ``thr`` (``g_cur + 2 COARSE_MARGIN``)
     cannot move and is not scanned.  In the others only the cells ``[q, q + 1]`` with
     ``max(B_q, B_q+1) > thr`` are evaluated on the coarse grid: the wheelset height at a
@@ -670,10 +671,17 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
             while 0 <= q < m:
                 p = phi[r] + offsets[q]
                 c, s = np.cos(p), np.sin(p)
-                il, gl = _descend(TL, il, y[r], c, s)
-                ir, gr = _descend(TR, ir, y[r], c, s)
+                # the gaps at the points followed so far; only where they do not settle the
+                # angle (below thr) is the bound tightened by descending
+                gl = _gap(TL, TL[8][il], TL[9][il], y[r], c, s)
+                gr = _gap(TR, TR[8][ir], TR[9][ir], y[r], c, s)
                 if not (np.isfinite(gl) and np.isfinite(gr)):
-                    full = True
+                    full = True  # (a wheel off its rail at this angle has every gap infinite)
+                if not (min(gl, gr) + 1e-9 <= thr[r]):
+                    il, gl = _descend(TL, il, y[r], c, s)
+                    ir, gr = _descend(TR, ir, y[r], c, s)
+                    if not (np.isfinite(gl) and np.isfinite(gr)):
+                        full = True
                 b = min(gl, gr)
                 if np.isnan(b):
                     b = np.inf
