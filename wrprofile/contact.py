@@ -1370,12 +1370,17 @@ def _may_have_several_equilibria(sides) -> bool:
     (72° for r0 = 460 mm, e0 = 750 mm): S1002's 70° flank cannot, worn flanks of 74-78°
     can.  A 10 % margin is kept.
     """
-    for sd in sides:
-        slope = -np.diff(sd.zw_tab) / np.diff(sd.u_tab)  # flank rising towards the flange: slope > 0
-        k = int(np.argmax(slope))
-        if slope[k] * (sd.r0 + sd.zw_tab[k]) > 0.9 * (sides[0].e + sides[1].e):
-            return True
-    return False
+    L, R = sides
+    # the wheels' tables, radii and offsets decide (the dense-grid sides share them): once per pair
+    key = ("equilibria", L.wheel.content_key, R.wheel.content_key, L.r0, R.r0, L.e, R.e)
+    return _cached(key, lambda: any(_steep_flank(sd, L.e + R.e) for sd in sides))
+
+
+def _steep_flank(sd: _Side, e2: float) -> bool:
+    """Whether the wheel of ``sd`` has a flank steeper than ``f' > 0`` allows (:func:`_may_have_several_equilibria`)."""
+    slope = -np.diff(sd.zw_tab) / np.diff(sd.u_tab)  # flank rising towards the flange: slope > 0
+    k = int(np.argmax(slope))
+    return bool(slope[k] * (sd.r0 + sd.zw_tab[k]) > 0.9 * e2)
 
 
 #: Roll offsets scanned for other equilibria around a solution [rad] (a wavy worn flank
