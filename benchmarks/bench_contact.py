@@ -17,8 +17,9 @@ medians of ``--repeat`` runs, thread CPU time (``time.thread_time``) and wall ti
 * beside the previous implementation (commit 3ca673d, kept as ``benchmarks/_contact_v0.py``)
   measured alternately in the same process, with the ratio;
 * with ``--baseline REV``, also beside ``wrprofile/contact.py`` as it was at the git revision
-  ``REV`` (loaded from ``git show`` as a second module, the rest of the package current), for
-  the ratio against an earlier state of this engine in the same run.
+  ``REV`` (loaded from ``git show`` as a second module, with that revision's compiled kernels
+  where it has them, the rest of the package current), on the first engine, for the ratio
+  against an earlier state of this engine in the same run.
 
 Then the CLI as a process: ``wrprofile --version`` and ``wrprofile contact -o out.csv``
 (201 shifts) against the floor ``python -c "import numpy, scipy.interpolate"``, medians
@@ -89,20 +90,40 @@ def call(module, setup, y, cold: bool, **kw):
 
 
 def baseline_module(rev: str):
-    """``wrprofile/contact.py`` at git revision ``rev`` as a module of its own."""
+    """``wrprofile/contact.py`` at git revision ``rev`` as a module of its own, with that
+    revision's compiled kernels (``wrprofile/_kernels.py``) where it has them.
+
+    The files are written to a directory kept between runs (``$TMPDIR/wrprofile-bench-REV``),
+    so numba compiles the revision's kernels once and then loads them from its cache.
+    """
     import importlib.util
 
     root = Path(__file__).resolve().parents[1]
-    src = subprocess.run(["git", "-C", str(root), "show", f"{rev}:wrprofile/contact.py"], check=True,
-                         capture_output=True, text=True).stdout
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / f"contact_{rev}.py"
-        path.write_text(src)
-        spec = importlib.util.spec_from_file_location(f"_contact_{rev}", path)
+    tmp = Path(tempfile.gettempdir()) / f"wrprofile-bench-{rev}"
+    tmp.mkdir(exist_ok=True)
+
+    def load(path_in_repo: str, name: str, patch=lambda text: text):
+        done = subprocess.run(["git", "-C", str(root), "show", f"{rev}:{path_in_repo}"], capture_output=True,
+                              text=True)
+        if done.returncode != 0:
+            return None
+        path = tmp / f"{name}.py"
+        text = patch(done.stdout)
+        if not path.exists() or path.read_text() != text:
+            path.write_text(text)
+        spec = importlib.util.spec_from_file_location(name, path)
         mod = importlib.util.module_from_spec(spec)
         sys.modules[spec.name] = mod  # dataclasses look their module up
         spec.loader.exec_module(mod)
-    return mod
+        return mod
+
+    kernels = None
+    if new._engine.resolve("auto") == "numba":
+        kernels = load("wrprofile/_kernels.py", f"_kernels_{rev}")
+    name = f"_kernels_{rev}"
+    return load("wrprofile/contact.py", f"_contact_{rev}",
+                (lambda t: t.replace("from wrprofile import _kernels", f"import {name} as _kernels"))
+                if kernels is not None else (lambda t: t))
 
 
 def process_times(repeat: int) -> dict:
@@ -153,7 +174,7 @@ def main(argv=None) -> int:
                 fns = {e: call(new, setup, y, cold, engine=e) for e in engines}
                 fns["v0"] = call(v0, setup, y, cold)
                 if base:
-                    fns["base"] = call(base, setup, y, cold)
+                    fns["base"] = call(base, setup, y, cold, engine=engines[0])
                 res = measure(fns, r)
                 best = res[engines[0]][0]
                 line = f"{name:22s} {n:6d} {'cold' if cold else 'warm':5s}"
