@@ -73,16 +73,10 @@ def _find(x, xp):
 def _walk(x, xp, j):
     """:func:`_find` for ``x`` at or above a point whose index was ``j``: the same index, found
     by stepping up from ``j`` (``xp`` strictly increasing; a few steps on the fine grid
-    instead of a bisection)."""
-    n = xp.size
-    if x < xp[0]:
-        return -1
-    if x > xp[n - 1]:
-        return n
-    if x == xp[n - 1]:
-        return n - 1
-    if j < 0:
-        j = 0
+    instead of a bisection).  Anything but ``xp[j] <= x < xp[-1]`` (NaN included) is left to
+    :func:`_find`."""
+    if j < 0 or not (xp[j] <= x < xp[xp.size - 1]):
+        return _find(x, xp)
     while xp[j + 1] <= x:
         j += 1
     return j
