@@ -103,6 +103,52 @@ def test_kernel_interpolation_is_numpys():
     np.testing.assert_array_equal(got, np.interp(xs, xp, fp))  # bit for bit
 
 
+@needs_numba
+def test_the_table_walk_finds_the_bisections_index():
+    """``_kernels._walk`` (the fine grid's index stepped up from the previous point) returns
+    ``_find``'s index for rising points, at and beyond the table's ends and for NaN too."""
+    from wrprofile import _kernels
+
+    rng = np.random.default_rng(5)
+    xp = np.cumsum(rng.uniform(0.001, 0.05, 400))
+    xs = np.sort(np.concatenate((rng.uniform(xp[0] - 0.5, xp[-1] + 0.5, 3000), xp[::7], [xp[0], xp[-1]])))
+    j = -1
+    for x in xs:
+        j = _kernels._walk(x, xp, j)
+        assert j == _kernels._find(x, xp), x
+    assert _kernels._walk(np.nan, xp, 5) == _kernels._find(np.nan, xp)
+
+
+@needs_numba
+@pytest.mark.parametrize("pair", ["Car7216/60E1", "Car7216/HR"])
+def test_the_pruned_roll_scan_keeps_the_cell_that_can_move_a_shift(shared_data, pair):
+    """``_kernels.lowest_scan`` evaluates only the roll cells whose bound reaches the threshold;
+    wherever the full scan (``contact._scan_cells``, every cell) has its highest stable crossing
+    above the threshold, the pruned scan reports the same cell and height, and it reports a
+    crossing above the threshold nowhere else.  Shifts over the whole flange range, at the
+    solved roll and 3 mrad off it, with the solver's threshold and with lower ones (so that
+    many shifts have cells above it, and many cells are still pruned)."""
+    from wrprofile import _kernels, contact
+
+    setup = _pairs(shared_data)[pair]
+    sides = tuple(contact._prepare_side(setup, side, engine="numba") for side in ("left", "right"))
+    y = np.round(np.arange(-95, 96) * 0.1, 10)
+    phi, sl, sr = contact._solve(sides, y, True, contact.DEFAULT_TOLERANCE)
+    near = contact._scan_near(sides, sl, sr)
+    n_move = 0
+    for off, drop in ((0.0, 0.0), (0.003, 0.0), (0.0, 0.05), (0.003, 0.2), (-0.003, 0.5)):
+        p, thr = phi + off, contact._scan_threshold(sl, sr) - drop
+        best, gcb = _kernels.lowest_scan(sides[0].kt, sides[1].kt, contact._KERNEL_PARAMS, y, p, contact.ROLL_SCAN,
+                                         contact.ROLL_SCAN.size // 2, near[0], near[1], thr)
+        fb, fg = contact._scan_cells(sides, y, p)  # every cell, the same coarse gaps
+        above = (fb >= 0) & (fg > thr)
+        n_move += int(above.sum())
+        np.testing.assert_array_equal(best[above], fb[above])
+        np.testing.assert_allclose(gcb[above], fg[above], rtol=0, atol=1e-12)
+        assert not np.any((best >= 0) & (gcb > thr) & ~above)
+    assert n_move > 20, "the check must see shifts whose scan can move them"
+
+
 def test_engine_choice(monkeypatch):
     monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
     monkeypatch.setattr(_engine, "have_numba", lambda: True)
