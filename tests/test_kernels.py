@@ -212,6 +212,45 @@ def test_cli_engine_option(tmp_path, capsys, monkeypatch):
 
 
 @needs_numba
+def test_nothing_is_left_to_compile_once_the_kernels_ran(shared_data):
+    """``_engine.pending_compilation`` (the CLI's compile notice) lists no kernel after a pair
+    that runs them all (roll scan, dense check, branch polish, noise check: Car7216 on 60E1)."""
+    contact_table(_pairs(shared_data)["Car7216/60E1"], engine="numba")
+    pending, where = _engine.pending_compilation()
+    assert pending == () and where
+
+
+@needs_numba
+@pytest.mark.parametrize("tty", [True, False])
+def test_the_cli_says_when_the_kernels_compile(tmp_path, monkeypatch, tty):
+    """On a terminal, a command on the numba engine says in one line that the kernels compile
+    first (once per installation; 20-40 s that would otherwise pass in silence); never when
+    stderr is not a terminal (logs, pipes, these tests), nor on the numpy engine."""
+    import io
+    import sys
+
+    class Term(io.StringIO):
+        def isatty(self):
+            return tty
+
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    monkeypatch.setattr(_engine, "pending_compilation", lambda: (("roll_solve",), "/cache/dir"))
+    err = Term()
+    monkeypatch.setattr(sys, "stderr", err)
+    out = tmp_path / "a.csv"
+    assert main(["contact", "--y", "-1:1:0.5", "--contact-engine", "numba", "-o", str(out)]) == 0
+    said = err.getvalue()
+    if tty:
+        assert said.count("\n") == 1 and "compiling the numba contact kernels" in said and "/cache/dir" in said, said
+    else:
+        assert said == ""
+    err.truncate(0)
+    err.seek(0)
+    assert main(["contact", "--y", "-1:1:0.5", "-o", str(out)]) == 0  # numpy: nothing to compile
+    assert err.getvalue() == ""
+
+
+@needs_numba
 def test_fleet_rows_are_the_same_with_either_engine(tmp_path):
     from dataclasses import replace
 

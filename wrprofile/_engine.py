@@ -103,3 +103,28 @@ def resolve(name=None) -> str:
         raise SetupError(f"the numba contact engine does not load here ({type(problem).__name__}: {problem}); "
                          "use --contact-engine numpy, or set NUMBA_CACHE_DIR to a writable folder")
     return "numpy"  # auto: a numba that does not import is as good as none
+
+
+def pending_compilation() -> tuple[tuple[str, ...], str]:
+    """The compiled kernels that numba will compile on their first call in this process (neither
+    loaded here nor in its on-disk cache for this source), and the cache folder.
+
+    ``((), "")`` where that cannot be told (no numba, or a numba whose cache internals differ:
+    the question is only asked for a notice).
+    """
+    try:
+        from numba.core.registry import CPUDispatcher
+
+        kernels = importlib.import_module("wrprofile._kernels")
+        pending, where = [], ""
+        for name, obj in vars(kernels).items():
+            if name.startswith("_") or not isinstance(obj, CPUDispatcher):
+                continue
+            where = str(obj._cache._cache_path)
+            # an index that does not match the source's stamp loads as {} (numba recompiles then)
+            if not obj.overloads and not obj._cache._cache_file._load_index():
+                pending.append(name)
+        return tuple(pending), where
+    except Exception:  # noqa: BLE001 - private numba internals: no notice rather than a failure
+        return (), ""
+

@@ -207,6 +207,24 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERRUPTED
 
 
+def _compile_notice(args) -> None:
+    """One line on a terminal's stderr when the numba engine will compile its kernels first
+    (once per installation, 20-40 s, which otherwise passes in silence)."""
+    if not hasattr(args, "contact_engine") or not sys.stderr.isatty():
+        return
+    from wrprofile import _engine
+
+    try:
+        if _engine.resolve() != "numba":
+            return
+    except WrProfileError:  # the command itself reports it
+        return
+    pending, where = _engine.pending_compilation()
+    if pending:
+        print(f"wrprofile: compiling the numba contact kernels for this installation (once, about 30 s; "
+              f"cached in {where})", file=sys.stderr, flush=True)
+
+
 def _main(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv == ["--version"]:  # what argparse's version action prints, without building the parser
@@ -228,6 +246,7 @@ def _main(argv: list[str] | None) -> int:
         with _engine.use(getattr(args, "contact_engine", None), default=getattr(args, "contact_engine_default",
                                                                                 "numpy")), \
                 contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
+            _compile_notice(args)
             return int(args.func(args) or 0)
     except WrProfileError as exc:
         print(f"wrprofile: error: {exc}", file=sys.stderr)
