@@ -312,12 +312,15 @@ def acceptance(tmp: Path, n: int = 300) -> str:
     r = subprocess.run(cmd + ["-o", str(out)], env=_env(), capture_output=True, text=True)
     wall = time.perf_counter() - t0
     df = pd.read_csv(out)
-    strict = subprocess.run(cmd[:-4] + ["--strict", "--no-progress", str(d / "corrupt1.whl"), str(d / "corrupt2.whl")],
-                            env=_env(), capture_output=True, text=True)
+    strict_cmd = [sys.executable, "-m", "wrprofile", "fleet", str(d / "corrupt1.whl"), str(d / "corrupt2.whl"),
+                  "--rails", "60E1", "54E1", "--inclination", "1:40", "--jobs", "2", "--no-progress", "--strict",
+                  "-o", str(tmp / "strict.csv")]
+    strict = subprocess.run(strict_cmd, env=_env(), capture_output=True, text=True)
     last = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr.strip()
     return (f"  exit {r.returncode}, {len(df)} rows, {int((df.status == 'error').sum())} errors "
             f"({', '.join(sorted(set(Path(f).name for f in df[df.status == 'error'].file)))}); wall {wall:.1f} s, "
-            f"{len(df) / wall:.1f} pairs/s\n  summary: {last}\n  --strict on the corrupt files: exit {strict.returncode}")
+            f"{len(df) / wall:.1f} pairs/s\n  summary: {last}\n  --strict on the corrupt files: exit {strict.returncode} "
+            f"(1 expected: error rows)")
 
 
 def main(argv=None) -> None:
