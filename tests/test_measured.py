@@ -226,6 +226,16 @@ def test_noise_jumps_are_merged_and_real_ones_kept(tmp_path):
         assert (j in kept.jumps) is not noise_made, j
     flange = [j for j in kept.jumps if abs(j.y) > 4]
     assert len(flange) == 4 and all(_noise_barrier(setup, j, every.y, every.roll) > 0.015 for j in flange)
+    # with the limit given (as the merge asks), the same decision: the exact value at or below
+    # the limit, a lower bound above it where the cheaper subset already shows it
+    early = 0
+    for j in every.jumps:
+        exact = _noise_barrier(setup, j, every.y, every.roll)
+        quick = _noise_barrier(setup, j, every.y, every.roll, limit=limit)
+        assert (quick <= limit) == (exact <= limit), j
+        assert quick == exact if exact <= limit else limit < quick <= exact, (j, quick, exact)
+        early += quick < exact
+    assert early > 0, "the subset must decide some of the jumps"
 
 
 # ---------------------------------------------------------------------------- cant of a measured rail

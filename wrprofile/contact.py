@@ -2172,7 +2172,7 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
         if limit > 0 and abs(j.delta_r_after - j.delta_r_before) <= limit:
             continue
         if (min_jump_step is None and noise > 0 and setup is not None and not j.also
-                and _noise_barrier(setup, j, y, phi, rails) <= JUMP_BARRIER_FACTOR * noise):
+                and _noise_barrier(setup, j, y, phi, rails, JUMP_BARRIER_FACTOR * noise) <= JUMP_BARRIER_FACTOR * noise):
             continue
         out.append(j)
     return tuple(out)
@@ -2186,7 +2186,7 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
 JUMP_BARRIER_FACTOR = 0.5
 
 
-def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
+def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | None = None) -> float:
     """How far the gap between wheel and rail rises between the two contact points of the
     jump ``j``, above theirs [mm] (inf when it cannot be evaluated).
 
@@ -2195,6 +2195,12 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
     solved from the grid's roll on either side of the jump (Brent's method), and the gap is
     evaluated with the rigid-wheelset transform of ``docs/contact.md`` at wheel points every
     0.01 mm between them.  The rise is the largest gap minus the common gap at the ends.
+
+    ``limit`` [mm]: only whether the rise exceeds it matters to the caller.  The gap is then
+    taken first at every tenth point (and the ends); where that rise already exceeds
+    ``limit``, so does the full one (a maximum over fewer of the same points), and the
+    smaller value is returned.  The points' values are those of the full evaluation
+    (``Profile.z_at`` is pointwise), so the decision is the same.
     """
     from scipy.optimize import brentq
 
@@ -2219,16 +2225,20 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
         rails[side] = _cached(("barrier rail", rail.content_key, side, rail_placement(setup, side)), build)
     lat, zt = rails[side]
     u = np.linspace(u1, u2, int(min(max((u2 - u1) / 0.01, 50), 4000)) + 1)
-    Y = sign * (setup.wheel_origin_offset + u)
-    Z = setup.r0_of(side) + wheel.z_at(u)
 
-    def gap(ph, Y=Y, Z=Z):
+    def points(k):
+        return sign * (setup.wheel_origin_offset + u[k]), setup.r0_of(side) + wheel.z_at(u[k])
+
+    def gap(ph, Y, Z):
         c, s = math.cos(ph), math.sin(ph)
         return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
 
-    Y2, Z2 = Y[[0, -1]], Z[[0, -1]]
+    def rise(g):
+        return float(np.max(g) - 0.5 * (g[0] + g[-1])) if np.isfinite(g).all() else math.inf
 
-    def ends(ph):  # the gap at the two contact points only (the same values as gap(ph)[[0, -1]])
+    Y2, Z2 = points(np.array([0, u.size - 1]))
+
+    def ends(ph):  # the gap at the two contact points only (the same values as the full gap's ends)
         g = gap(ph, Y2, Z2)
         return float(g[0] - g[-1]) if np.isfinite(g).all() else math.nan
 
@@ -2243,8 +2253,12 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None) -> float:
             break
     if root is None:
         return math.inf
-    g = gap(root)
-    return float(np.max(g) - 0.5 * (g[0] + g[-1])) if np.isfinite(g).all() else math.inf
+    if limit is not None and u.size > 40:
+        every = np.unique(np.r_[np.arange(0, u.size, 10), u.size - 1])
+        lower = rise(gap(root, *points(every)))
+        if not lower <= limit:
+            return lower
+    return rise(gap(root, *points(np.arange(u.size))))
 
 
 def shift_grid(start: float, stop: float, step: float) -> np.ndarray:
