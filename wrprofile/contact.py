@@ -2236,7 +2236,14 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | N
     def rise(g):
         return float(np.max(g) - 0.5 * (g[0] + g[-1])) if np.isfinite(g).all() else math.inf
 
-    Y2, Z2 = points(np.array([0, u.size - 1]))
+    # the points evaluated first: every tenth and the last where only the limit matters, else all
+    first = np.arange(u.size)
+    if limit is not None and u.size > 40:
+        first = np.arange(0, u.size, 10)
+        if first[-1] != u.size - 1:
+            first = np.append(first, u.size - 1)
+    Yk, Zk = points(first)
+    Y2, Z2 = Yk[[0, -1]], Zk[[0, -1]]  # the two contact points
 
     def ends(ph):  # the gap at the two contact points only (the same values as the full gap's ends)
         g = gap(ph, Y2, Z2)
@@ -2253,12 +2260,10 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | N
             break
     if root is None:
         return math.inf
-    if limit is not None and u.size > 40:
-        every = np.unique(np.r_[np.arange(0, u.size, 10), u.size - 1])
-        lower = rise(gap(root, *points(every)))
-        if not lower <= limit:
-            return lower
-    return rise(gap(root, *points(np.arange(u.size))))
+    r = rise(gap(root, Yk, Zk))
+    if first.size < u.size and r <= limit:  # the subset does not decide: all the points
+        r = rise(gap(root, *points(np.arange(u.size))))
+    return r
 
 
 def shift_grid(start: float, stop: float, step: float) -> np.ndarray:
