@@ -2243,14 +2243,18 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | N
         if first[-1] != u.size - 1:
             first = np.append(first, u.size - 1)
     Yk, Zk = points(first)
-    Y2, Z2 = Yk[[0, -1]], Zk[[0, -1]]  # the two contact points
+    (Ya, Yb), (Za, Zb) = Yk[[0, -1]], Zk[[0, -1]]  # the two contact points
+
+    def end_gap(Y, Z, c, s):  # gap() at one point, in scalars (the same operations, so the same value)
+        return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
 
     def ends(ph):  # the gap at the two contact points only (the same values as the full gap's ends)
-        g = gap(ph, Y2, Z2)
-        return float(g[0] - g[-1]) if np.isfinite(g).all() else math.nan
+        c, s = math.cos(ph), math.sin(ph)
+        ga, gb = end_gap(Ya, Za, c, s), end_gap(Yb, Zb, c, s)
+        return float(ga - gb) if math.isfinite(ga) and math.isfinite(gb) else math.nan
 
     phi = np.asarray(phi, dtype=float)
-    k = int(np.clip(np.searchsorted(y, j.y), 1, y.size - 1))
+    k = min(max(int(np.searchsorted(y, j.y)), 1), y.size - 1)
     a, b = sorted((float(phi[k - 1]), float(phi[k])))
     root = None
     for pad in (0.5 * (b - a) + 1e-7, 5.0 * (b - a) + 1e-5, 1e-3):
