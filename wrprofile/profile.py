@@ -397,13 +397,26 @@ class Profile(Display):
         from scipy.interpolate import PPoly
 
         sy, sz, _ = self._splines
+        # copies of a profile (the other side, another name) share their fitted splines
+        # (_fit_curve's cache), and so these pieces: keyed by the spline objects, which the
+        # entry holds (so their ids stay theirs)
+        key = (id(sy), id(sz))
+        hit = _PP_CACHE.get(key)
+        if hit is not None:
+            return hit[2]
         py = sy if isinstance(sy, PPoly) else PPoly.from_spline(sy)
         pz = sz if isinstance(sz, PPoly) else PPoly.from_spline(sz)
         if not np.array_equal(py.x, pz.x):  # pragma: no cover - both splines share the knots
             raise ProfileError(f"{self.label}: internal spline knots differ")
         x = np.ascontiguousarray(py.x)
         c = np.ascontiguousarray(np.concatenate((py.c.T, pz.c.T), axis=1))
-        return x, x[1:-1].copy(), c
+        out = (x, x[1:-1].copy(), c)
+        for a in out:
+            a.setflags(write=False)  # shared between profiles
+        if len(_PP_CACHE) >= _FIT_CACHE_SIZE:
+            _PP_CACHE.pop(next(iter(_PP_CACHE)))
+        _PP_CACHE[key] = (sy, sz, out)
+        return out
 
     def curve_jet(self, s) -> tuple[np.ndarray, ...]:
         """``(y, z, y', z', y'', z'')`` at arc length ``s`` in one pass (fast path for the contact search)."""
@@ -597,6 +610,7 @@ _CACHED_PROPERTIES = tuple(k for k, v in vars(Profile).items() if isinstance(v, 
 
 _FIT_CACHE: dict = {}
 _FIT_CACHE_SIZE = 64
+_PP_CACHE: dict = {}  # Profile._pp of shared splines: (id(sy), id(sz)) -> (sy, sz, pieces)
 
 
 def _fit_curve(s: np.ndarray, y: np.ndarray, z: np.ndarray, smoothing, analytic: bool, noise: float = 0.0):
