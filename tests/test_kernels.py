@@ -149,6 +149,22 @@ def test_the_pruned_roll_scan_keeps_the_cell_that_can_move_a_shift(shared_data, 
     assert n_move > 20, "the check must see shifts whose scan can move them"
 
 
+@needs_numba
+@pytest.mark.parametrize("name", ["Car7216_0001r.whl", "avg_HR.BAN", "MBench_S1002_v3.prw"])
+def test_the_compiled_window_curvature_is_the_numpy_fit(shared_data, name):
+    """``_kernels.window_curvature`` (the lateral radii of measured profiles on the numba engine)
+    is ``profile._window_curvature``'s parabola fit to rounding, over the whole profile."""
+    from wrprofile import _kernels
+    from wrprofile.profile import WINDOW_POINTS, _window_curvature
+
+    p = read_profile(shared_data / "contact" / name)
+    s = np.linspace(0.0, p.arc_length[-1], 2001)
+    x, inner, c = p._pp
+    got = _kernels.window_curvature(x, inner, c, s, 4.0, float(p.arc_length[-1]), WINDOW_POINTS)
+    want = _window_curvature(p, s, 4.0)
+    np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-14)
+
+
 def test_engine_choice(monkeypatch):
     monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
     monkeypatch.setattr(_engine, "have_numba", lambda: True)

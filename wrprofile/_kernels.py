@@ -710,3 +710,64 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
                 bi, bg = q, gc
         best[r], gbest[r] = bi, bg
     return best, gbest
+
+
+@njit(**_OPTS)
+def window_curvature(x, inner, c, s, window, total, n):
+    """``profile._window_curvature`` per point: the curvature of the least-squares parabola
+    through the smooth curve over an arc of ``window`` [mm] around each ``s`` [mm].
+
+    ``x, inner, c``: the profile's pieces (``Profile._pp``: breakpoints, inner breakpoints,
+    coefficients ``c3 c2 c1 c0`` of ``y`` then of ``z``); ``n`` points on the window, the curve
+    clipped to ``[0, total]``.  The same fit as the numpy function, in the point's tangent
+    frame, ``eta = a xi² + b xi + c``, ``κ = 2 a / (1 + b²)^1.5``; the normal equations are
+    summed and solved (Gaussian elimination, partial pivoting) per point, so the values agree
+    with LAPACK's to rounding (about 1e-12 relative) [1/mm].
+    """
+    out = np.empty(s.size)
+    h = window / (n - 1)
+    for r in range(s.size):
+        s0 = s[r]
+        i = _piece(inner, s0)
+        tt = s0 - x[i]
+        y0 = ((c[i, 0] * tt + c[i, 1]) * tt + c[i, 2]) * tt + c[i, 3]
+        z0 = ((c[i, 4] * tt + c[i, 5]) * tt + c[i, 6]) * tt + c[i, 7]
+        ty = (3.0 * c[i, 0] * tt + 2.0 * c[i, 1]) * tt + c[i, 2]
+        tz = (3.0 * c[i, 4] * tt + 2.0 * c[i, 5]) * tt + c[i, 6]
+        norm = np.hypot(ty, tz)
+        ty, tz = ty / norm, tz / norm
+        A = np.zeros((3, 4))  # the normal equations, augmented
+        for k in range(n):
+            sk = min(max(s0 + (-0.5 * window + h * k), 0.0), total)
+            j = _piece(inner, sk)
+            u = sk - x[j]
+            dy = ((c[j, 0] * u + c[j, 1]) * u + c[j, 2]) * u + c[j, 3] - y0
+            dz = ((c[j, 4] * u + c[j, 5]) * u + c[j, 6]) * u + c[j, 7] - z0
+            xi = dy * ty + dz * tz
+            eta = -dy * tz + dz * ty
+            row = (xi * xi, xi, 1.0)
+            for p in range(3):
+                for q in range(3):
+                    A[p, q] += row[p] * row[q]
+                A[p, 3] += row[p] * eta
+        for p in range(3):  # elimination with partial pivoting
+            m = p
+            for q in range(p + 1, 3):
+                if abs(A[q, p]) > abs(A[m, p]):
+                    m = q
+            if m != p:
+                for q in range(4):
+                    A[p, q], A[m, q] = A[m, q], A[p, q]
+            for q in range(p + 1, 3):
+                f = A[q, p] / A[p, p]
+                for w in range(p, 4):
+                    A[q, w] -= f * A[p, w]
+        sol = np.zeros(3)
+        for p in range(2, -1, -1):
+            v = A[p, 3]
+            for q in range(p + 1, 3):
+                v -= A[p, q] * sol[q]
+            sol[p] = v / A[p, p]
+        a, b = sol[0], sol[1]
+        out[r] = 2.0 * a / (1.0 + b * b) ** 1.5
+    return out

@@ -1214,8 +1214,8 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
     out["rail_contact_y"], out["rail_contact_z"] = yr, zr
     out["track_contact_y"] = wy
     out["track_contact_z"] = wz + st.delta  # wheelset centre moved from z = 0 to z = delta
-    out["wheel_lateral_radius"] = sd.wheel.lateral_radius_at_s(sw)
-    out["rail_lateral_radius"] = sd.rail.lateral_radius_at_s(sr)
+    out["wheel_lateral_radius"] = _lateral_radius(sd, sd.wheel, sw)
+    out["rail_lateral_radius"] = _lateral_radius(sd, sd.rail, sr)
     out["wheel_longitudinal_radius"] = r / np.cos(gamma)
     band, wavy = _near_contact_band(sd, sw, st.delta, y, c, s)
     out["conformal_band"] = band
@@ -1243,9 +1243,27 @@ def _quantities(sd: _Side, st: _SideState, y, phi, tolerance) -> dict:
                           ("secondary_rail_lateral_radius", sd.rail, sr2)):
         out[key] = np.full(rows.size, np.nan)
         if has.any():
-            out[key][has] = prof.lateral_radius_at_s(at[has])
+            out[key][has] = _lateral_radius(sd, prof, at[has])
     out["secondary_wheel_longitudinal_radius"] = (sd.r0 + zw2) / np.cos(g_2) * nan
     return out
+
+
+def _lateral_radius(sd: _Side, profile, s) -> np.ndarray:
+    """``profile.lateral_radius_at_s(s)`` [mm]; for measured profiles (a curvature window) on
+    the compiled engine, the window fit by ``_kernels.window_curvature`` (the same fit; the
+    radii agree to rounding, about 1e-12 relative)."""
+    window = profile.curvature_window
+    if sd.kt is None or window <= 0:
+        return profile.lateral_radius_at_s(s)
+    from wrprofile import _kernels
+    from wrprofile.profile import WINDOW_POINTS
+
+    x, inner, c = profile._pp
+    k = _kernels.window_curvature(x, inner, c, np.ascontiguousarray(s, dtype=float), float(window),
+                                  float(profile.arc_length[-1]), WINDOW_POINTS)
+    sign = 1.0 if profile.kind == "rail" else -1.0
+    with np.errstate(divide="ignore"):
+        return np.where(k == 0.0, np.inf, sign / k)
 
 
 def _near_contact_band(sd: _Side, sw, delta, y, c, s) -> np.ndarray:

@@ -584,7 +584,11 @@ class Profile(Display):
 CURVATURE_WINDOW = 4.0
 
 
-def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int = 41) -> np.ndarray:
+#: Points of the curvature window's parabola fit (``_window_curvature``, ``_kernels.window_curvature``).
+WINDOW_POINTS = 41
+
+
+def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int = WINDOW_POINTS) -> np.ndarray:
     """Curvature of the least-squares parabola through the smooth curve around ``s``."""
     total = profile.arc_length[-1]
     s = np.asarray(s, dtype=float)
