@@ -165,6 +165,38 @@ def test_the_compiled_window_curvature_is_the_numpy_fit(shared_data, name):
     np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-14)
 
 
+@needs_numba
+@pytest.mark.parametrize("pair", ["Car7216/60E1"])
+def test_the_compiled_band_scan_is_the_numpy_one(shared_data, pair):
+    """``_kernels.band_scan`` (the near-contact band on the numba engine) gives the numpy
+    function's band, waviness and edge flags on the same contact points (worn pairs with wide,
+    wavy bands: the flags differ between rows)."""
+    from dataclasses import replace
+
+    from wrprofile import contact
+
+    setup = _pairs(shared_data)[pair]
+    y = np.round(np.arange(-95, 96) * 0.1, 10)
+    wavy = []
+    for side in ("left", "right"):
+        sd = contact._prepare_side(setup, side, engine="numba")
+        phi, sl, sr = contact._solve((contact._prepare_side(setup, "left", engine="numba"), sd) if side == "right"
+                                     else (sd, contact._prepare_side(setup, "right", engine="numba")), y, True,
+                                     contact.DEFAULT_TOLERANCE)
+        st = sl if side == "left" else sr
+        sw = st.sw[np.arange(y.size), st.primary]
+        c, s = np.cos(phi), np.sin(phi)
+        for reach in (contact._BAND_FIRST_REACH, contact._BAND_REACH):
+            got = contact._band_scan(sd, sw, st.delta, y, c, s, reach)
+            want = contact._band_scan(replace(sd, kt=None), sw, st.delta, y, c, s, reach)
+            np.testing.assert_allclose(got[0], want[0], rtol=0, atol=1e-9)
+            np.testing.assert_array_equal(got[1], want[1])
+            np.testing.assert_array_equal(got[2], want[2])
+            wavy.append(got[1])
+    wavy = np.concatenate(wavy)
+    assert wavy.any() and not wavy.all(), "the pair must have wavy and smooth bands"
+
+
 def test_engine_choice(monkeypatch):
     monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
     monkeypatch.setattr(_engine, "have_numba", lambda: True)

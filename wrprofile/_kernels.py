@@ -771,3 +771,47 @@ def window_curvature(x, inner, c, s, window, total, n):
         a, b = sol[0], sol[1]
         out[r] = 2.0 * a / (1.0 + b * b) ** 1.5
     return out
+
+
+@njit(**_OPTS)
+def band_scan(T, sw, delta, y, c, s, m, step, near_gap, separation):
+    """``contact._band_scan`` per row: the near-contact band on ``2 m + 1`` wheel points every
+    ``step`` [mm] of arc length around each contact point ``sw``.
+
+    Returns the band's lateral extent [mm], whether it holds another local minimum of the gap
+    at least ``separation`` [mm] from the contact point, and whether the run of points within
+    ``near_gap`` [mm] of the contact's gap reaches the end of the window (the same steps as the
+    numpy function, on the same gaps).
+    """
+    sw_tab, u_tab, zw_tab = T[11], T[12], T[13]
+    n, w = sw.size, 2 * m + 1
+    band = np.empty(n)
+    wavy = np.zeros(n, dtype=np.bool_)
+    edge = np.zeros(n, dtype=np.bool_)
+    g = np.empty(w)
+    u = np.empty(w)
+    for r in range(n):
+        j = -1
+        for k in range(w):
+            a = _clip(sw[r] + step * (k - m), sw_tab[0], sw_tab[-1])
+            j = _find(a, sw_tab) if k == 0 else _walk(a, sw_tab, j)  # a rises with k
+            u[k] = _at(j, a, sw_tab, u_tab)
+            g[k] = _gap(T, u[k], _at(j, a, sw_tab, zw_tab), y[r], c[r], s[r]) - delta[r]
+        # the unbroken run of near points through the centre (the centre counts as near)
+        left = 0
+        for k in range(m - 1, -1, -1):
+            if not (g[k] <= near_gap):
+                left = k + 1
+                break
+        right = w - 1
+        for k in range(m + 1, w):
+            if not (g[k] <= near_gap):
+                right = k - 1
+                break
+        band[r] = abs(u[right] - u[left])
+        for k in range(max(left, 1), min(right, w - 2) + 1):
+            if g[k] < g[k - 1] and g[k] <= g[k + 1] and abs(k - m) * step >= separation:
+                wavy[r] = True
+                break
+        edge[r] = left == 0 or right == w - 1
+    return band, wavy, edge

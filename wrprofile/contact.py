@@ -1303,6 +1303,12 @@ def _band_scan(sd: _Side, sw, delta, y, c, s, reach):
     """:func:`_near_contact_band` on a window of ``reach`` mm either side; also whether the
     run of near points reaches the end of the window (then a wider window can change it)."""
     m = int(round(reach / _BAND_STEP))
+    if sd.kt is not None:  # the same steps per row, compiled (the gaps are the kernel's either way)
+        from wrprofile import _kernels
+
+        f = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
+        return _kernels.band_scan(sd.kt, f(sw), f(delta), f(y), f(c), f(s), m, _BAND_STEP, CONFORMAL_GAP,
+                                  CONFORMAL_SEPARATION)
     off = _BAND_STEP * np.arange(-m, m + 1)
     sk = _clip(sw[:, None] + off, sd.sw_tab[0], sd.sw_tab[-1])
     u = np.interp(sk, sd.sw_tab, sd.u_tab)
