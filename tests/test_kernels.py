@@ -261,9 +261,14 @@ def test_cli_engine_option(tmp_path, capsys, monkeypatch):
 
 @needs_numba
 def test_nothing_is_left_to_compile_once_the_kernels_ran(shared_data):
-    """``_engine.pending_compilation`` (the CLI's compile notice) lists no kernel after a pair
-    that runs them all (roll scan, dense check, branch polish, noise check: Car7216 on 60E1)."""
-    contact_table(_pairs(shared_data)["Car7216/60E1"], engine="numba")
+    """``_engine.pending_compilation`` (the CLI's compile notice) lists no kernel once every one
+    has run: a pair through the roll scan, dense check, branch polish, band and window fit
+    (Car7216 on 60E1), and the contact check of a setup (``_has_contact``, the 1-D gaps)."""
+    from wrprofile import contact
+
+    setup = _pairs(shared_data)["Car7216/60E1"]
+    contact_table(setup, engine="numba")
+    assert contact._has_contact(contact._prepare_side(setup, "right", engine="numba"), np.zeros(3))
     pending, where = _engine.pending_compilation()
     assert pending == () and where
 

@@ -31,7 +31,7 @@ from numba import njit
 # (passed in, not imported, so that contact.py stays the one place they are set;
 # ``contact._KERNEL_PARAMS``): 0 COARSE_MARGIN, 1 MERGE_DISTANCE, 2 COARSE_STEP, 3 FINE_STEP,
 # 4 fine half-width in steps, 5 POLISH_TOL, 6 POLISH_STEP_TOL, 7 LOCAL_COARSE, 8 EDGE_MARGIN,
-# 9 MAX_CANDIDATES, 10 SLICE_SLACK, 11 SLICE_LEVER.
+# 9 MAX_CANDIDATES, 10 SLICE_SLACK, 11 SLICE_LEVER, 12 SCAN_SLACK.
 _OPTS = dict(cache=True, error_model="numpy", nogil=True)
 
 
@@ -580,17 +580,23 @@ def roll_solve(TL, TR, P, y, phi, lo, hi, tolerance, tol_f, first_rigid, mode_l,
 
 
 @njit(**_OPTS)
+def _coarse_min(T, P, y, c, s):
+    """The smallest coarse-grid gap of one row [mm]."""
+    u_c, zw_c = T[8], T[9]
+    i0, i1 = _row_bounds(T, P, y, c, s)
+    g = np.inf
+    for k in range(i0, i1):
+        g = min(g, _gap(T, u_c[k], zw_c[k], y, c, s))
+    return g
+
+
+@njit(**_OPTS)
 def coarse_delta(T, P, y, phi):
     """``contact._coarse_delta``: the smallest coarse-grid gap per row [mm]."""
-    u_c, zw_c = T[8], T[9]
     c, s = np.cos(phi), np.sin(phi)
     out = np.empty(y.size)
     for r in range(y.size):
-        i0, i1 = _row_bounds(T, P, y[r], c[r], s[r])
-        g = np.inf
-        for k in range(i0, i1):
-            g = min(g, _gap(T, u_c[k], zw_c[k], y[r], c[r], s[r]))
-        out[r] = g
+        out[r] = _coarse_min(T, P, y[r], c[r], s[r])
     return out
 
 
@@ -616,17 +622,6 @@ def _descend(T, i, y, c, s):
 
 
 @njit(**_OPTS)
-def _coarse_min(T, P, y, c, s):
-    """The smallest coarse-grid gap of one row (:func:`coarse_delta`'s loop) [mm]."""
-    u_c, zw_c = T[8], T[9]
-    i0, i1 = _row_bounds(T, P, y, c, s)
-    g = np.inf
-    for k in range(i0, i1):
-        g = min(g, _gap(T, u_c[k], zw_c[k], y, c, s))
-    return g
-
-
-@njit(**_OPTS)
 def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
     """The roll scan of ``contact._lowest_equilibrium`` with its bounds, per row.
 
@@ -649,6 +644,7 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
     row was not scanned or has none, -2 see above) and its height ``gc`` [mm].
     """
     n, m = y.size, offsets.size
+    slack = P[12]  # contact.SCAN_SLACK
     best = np.full(n, -1, dtype=np.intp)
     gbest = np.full(n, -np.inf)
     B = np.empty(m)
@@ -658,10 +654,11 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
     for r in range(n):
         full = False
         top = -np.inf
-        for d in range(2):
+        il0, ir0 = kl[r], kr[r]
+        for d in range(2):  # from the centre up, then from below it down (from the centre's points)
             step = 1 if d == 0 else -1
-            il, ir = kl[r], kr[r]
-            q = q0
+            il, ir = il0, ir0
+            q = q0 if d == 0 else q0 - 1
             while 0 <= q < m:
                 p = phi[r] + offsets[q]
                 c, s = np.cos(p), np.sin(p)
@@ -671,7 +668,7 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
                 gr = _gap(TR, TR[8][ir], TR[9][ir], y[r], c, s)
                 if not (np.isfinite(gl) and np.isfinite(gr)):
                     full = True  # (a wheel off its rail at this angle has every gap infinite)
-                if not (min(gl, gr) + 1e-9 <= thr[r]):
+                if not (min(gl, gr) + slack <= thr[r]):
                     il, gl = _descend(TL, il, y[r], c, s)
                     ir, gr = _descend(TR, ir, y[r], c, s)
                     if not (np.isfinite(gl) and np.isfinite(gr)):
@@ -679,15 +676,17 @@ def lowest_scan(TL, TR, P, y, phi, offsets, q0, kl, kr, thr):
                 b = min(gl, gr)
                 if np.isnan(b):
                     b = np.inf
+                if q == q0:
+                    il0, ir0 = il, ir
                 B[q] = b
                 top = max(top, b)
                 q += step
-        if top + 1e-9 <= thr[r]:
+        if top + slack <= thr[r]:
             continue
         done[:] = False
         bi, bg = -1, -np.inf
         for q in range(m - 1):
-            if not (full or max(B[q], B[q + 1]) + 1e-9 > thr[r]):
+            if not (full or max(B[q], B[q + 1]) + slack > thr[r]):
                 continue
             for j in range(q, q + 2):
                 if not done[j]:
@@ -719,8 +718,9 @@ def window_curvature(x, inner, c, s, window, total, n):
 
     ``x, inner, c``: the profile's pieces (``Profile._pp``: breakpoints, inner breakpoints,
     coefficients ``c3 c2 c1 c0`` of ``y`` then of ``z``); ``n`` points on the window, the curve
-    clipped to ``[0, total]``.  The same fit as the numpy function, in the point's tangent
-    frame, ``eta = a xi² + b xi + c``, ``κ = 2 a / (1 + b²)^1.5``; the normal equations are
+    clipped to ``[0, total]``.  The same fit as the numpy function (its docstring gives the
+    source), in the point's tangent frame, ``eta = a xi² + b xi + c``,
+    ``κ = 2 a / (1 + b²)^1.5``; the normal equations are
     summed and solved (Gaussian elimination, partial pivoting) per point, so the values agree
     with LAPACK's to rounding (about 1e-12 relative) [1/mm].
     """

@@ -109,6 +109,9 @@ LOCAL_COARSE = 2  # coarse points either side of a known candidate searched agai
 # point up to 40 mm from the rolling circle under the roll (flange height 28-36 mm) [mm]
 SLICE_SLACK = 3.0  # [mm]
 SLICE_LEVER = 40.0  # [mm]
+#: Rounding allowance of the roll scan's bounds [mm]: the height of a crossing interpolated
+#: linearly in a cell may exceed the larger end value by rounding (_scan_suspects, _kernels.lowest_scan).
+SCAN_SLACK = 1e-9
 
 
 # ---------------------------------------------------------------------- geometry per side
@@ -198,7 +201,7 @@ def _side_with(sd: _Side, **changes) -> _Side:
 #: Parameters of the compiled kernels, in the order they index them (``P`` in wrprofile._kernels).
 _KERNEL_PARAMS = np.array([COARSE_MARGIN, MERGE_DISTANCE, COARSE_STEP, FINE_STEP, round(FINE_REACH / FINE_STEP),
                            POLISH_TOL, POLISH_STEP_TOL, LOCAL_COARSE, EDGE_MARGIN, MAX_CANDIDATES, SLICE_SLACK,
-                           SLICE_LEVER])
+                           SLICE_LEVER, SCAN_SLACK])
 
 
 def _kernel_tables(sd: _Side) -> tuple:
@@ -1261,9 +1264,7 @@ def _lateral_radius(sd: _Side, profile, s) -> np.ndarray:
     x, inner, c = profile._pp
     k = _kernels.window_curvature(x, inner, c, np.ascontiguousarray(s, dtype=float), float(window),
                                   float(profile.arc_length[-1]), WINDOW_POINTS)
-    sign = 1.0 if profile.kind == "rail" else -1.0
-    with np.errstate(divide="ignore"):
-        return np.where(k == 0.0, np.inf, sign / k)
+    return profile.radius_from_curvature(k)
 
 
 def _near_contact_band(sd: _Side, sw, delta, y, c, s) -> np.ndarray:
@@ -1463,14 +1464,15 @@ def _scan_suspects(sides, y, phi, sl, sr, thr) -> np.ndarray:
         bound = g if bound is None else np.minimum(bound, g)
     with np.errstate(invalid="ignore"):
         top = np.maximum(bound[:, :-1], bound[:, 1:]).max(axis=1)
-    # (+1e-9: the linear interpolation of gc may exceed max(g_q, g_q+1) by rounding)
-    return np.flatnonzero(~(top + 1e-9 <= thr))
+    return np.flatnonzero(~(top + SCAN_SLACK <= thr))
 
 
 def _scan_cells(sides, y, phi):
     """The roll scan over ``ROLL_SCAN`` on the coarse grid, per row: the cell of the highest
     stable crossing of ``f = δ_R - δ_L`` (-1 where there is none) and its wheelset height
     ``gc`` (linear in the cell) [mm]."""
+    if y.size == 0:
+        return np.zeros(0, dtype=np.intp), np.zeros(0)
     L, R = sides
     P = phi[:, None] + ROLL_SCAN[None, :]
     Y = np.repeat(y, ROLL_SCAN.size)
@@ -1516,8 +1518,6 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
         best, gcb = best[suspect], gcb[suspect]
     else:
         suspect = _scan_suspects(sides, y, phi, sl, sr, thr)
-        if suspect.size == 0:
-            return phi, sl, sr
         best, gcb = _scan_cells(sides, y[suspect], phi[suspect])
     if suspect.size == 0:
         return phi, sl, sr

@@ -567,7 +567,11 @@ class Profile(Display):
 
     def lateral_radius_at_s(self, s, *, window: float | None = None) -> np.ndarray:
         """:meth:`lateral_radius` at arc-length positions ``s`` of the curve [mm]."""
-        k = self.curvature_at_s(s, window=window)
+        return self.radius_from_curvature(self.curvature_at_s(s, window=window))
+
+    def radius_from_curvature(self, k) -> np.ndarray:
+        """Signed lateral radius [mm] from the curvature ``k`` [1/mm] of this profile's curve
+        (the sign convention of :meth:`lateral_radius`; ``inf`` where ``k == 0``)."""
         sign = 1.0 if self.kind == "rail" else -1.0
         with np.errstate(divide="ignore"):
             return np.where(k == 0.0, np.inf, sign / k)
@@ -589,7 +593,14 @@ WINDOW_POINTS = 41
 
 
 def _window_curvature(profile: "Profile", s: np.ndarray, window: float, n: int = WINDOW_POINTS) -> np.ndarray:
-    """Curvature of the least-squares parabola through the smooth curve around ``s``."""
+    """Curvature of the least-squares parabola through the smooth curve around ``s`` [1/mm].
+
+    ``n`` points every ``window / (n - 1)`` of arc length [mm] centred on ``s`` are taken into
+    the tangent frame of the curve at ``s`` (``ξ`` along, ``η`` normal), ``η = a ξ² + b ξ + c``
+    is fitted by least squares (the normal equations), and the curvature of that graph at
+    ``ξ = 0`` is ``κ = η'' / (1 + η'²)^(3/2) = 2a / (1 + b²)^(3/2)`` (the curvature of a plane
+    graph: M. P. do Carmo, *Differential Geometry of Curves and Surfaces*, 1976, §1-5, Exercise 12).
+    """
     total = profile.arc_length[-1]
     s = np.asarray(s, dtype=float)
     t = np.linspace(-0.5 * window, 0.5 * window, n)
