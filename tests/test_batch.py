@@ -125,6 +125,16 @@ def test_every_wheel_with_every_rail(synth):
     assert rows[0]["tan_gamma_e_reference"] != rows[1]["tan_gamma_e_reference"]  # the rail matters
 
 
+def test_pairs_take_paths_like_file_names(synth):
+    # pathlib.Path wheels and rails in iter_pairs / run_fleet: the same rows as str (was an internal error)
+    rows_p, rows_s = [], []
+    run_fleet(iter_pairs(synth[:1], ["60E1"]), FAST, jobs=1, on_rows=rows_p.extend)
+    run_fleet(iter_pairs([str(synth[0])], ["60E1"]), FAST, jobs=1, on_rows=rows_s.extend)
+    assert rows_p[0]["status"] == "ok", rows_p[0]["error"]
+    assert rows_p == rows_s
+    assert Pair(synth[0], Path("60E1")).key() == (str(synth[0]), "60E1", "", "")
+
+
 def test_zip_and_pairs_file(synth, tmp_path):
     z = list(iter_pairs([str(p) for p in synth[:2]], ["60E1", "54E1"], "zip"))
     assert [(Path(p.wheel).name, p.rail) for p in z] == [(synth[0].name, "60E1"), (synth[1].name, "54E1")]

@@ -173,6 +173,13 @@ class Pair:
     side: str | None = None
     setup: str = ""
 
+    def __post_init__(self):
+        # a pathlib.Path is a file name like a str (the readers and the row's identifiers take str)
+        for name in ("wheel", "rail"):
+            v = getattr(self, name)
+            if isinstance(v, os.PathLike):
+                object.__setattr__(self, name, os.fspath(v))
+
     def key(self) -> tuple[str, str, str, str]:
         """Identifier columns of this pair's row (:data:`KEY_COLUMNS`)."""
         return (_ident(self.wheel), _ident(self.rail), self.side or "", self.setup or "")
