@@ -109,6 +109,25 @@ def test_no_worker_outlives_the_parent(many_wheels, tmp_path, sig):
     assert read_table(out).status.eq("ok").all()  # the finished rows are a valid table
 
 
+@pytest.mark.slow
+def test_no_dask_worker_outlives_a_killed_parent(many_wheels, tmp_path):
+    # the local Dask cluster's worker processes end with the fleet process that started them
+    # (distributed's own watch of its parent; the local pool's PR_SET_PDEATHSIG does not reach them)
+    out = tmp_path / "f.csv"
+    proc = _fleet([str(many_wheels), *FAST, "--scheduler", "dask", "--jobs", "2", "-o", str(out)])
+    _wait_rows(out, 1, proc)
+    kids = _children(proc.pid)
+    kids += [g for k in kids for g in _children(k)]
+    assert len(kids) >= 2  # the cluster's workers
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    t0 = time.monotonic()
+    while [k for k in kids if _alive(k)] and time.monotonic() - t0 < 10.0:
+        time.sleep(0.1)
+    assert [k for k in kids if _alive(k)] == []
+    assert read_table(out).status.eq("ok").all()  # the finished rows are a valid table
+
+
 def _die_on(marker: str, once_file: Path | None = None):
     real = batch._wheel
 
