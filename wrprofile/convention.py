@@ -74,18 +74,10 @@ import numpy as np
 
 from wrprofile.errors import ConventionError, ProfileError, ProfileKindError, UnitError
 from wrprofile.measures import (  # the flange test lives in the lower module (no import circle)
-    FLANGE_BACK_MIN_DROP,
-    FLANGE_MAX_OFFSET,
-    FLANGE_MIN_HEIGHT,
-    FLANGE_MIN_WIDTH,
-    FLANGE_WIDTH_DEPTH,
-    TREAD_CHECK_DISTANCE,
-    TREAD_MIN_LENGTH,
     FlangeShape,
     find_flange,
 )
 from wrprofile.profile import (
-    KINDS,
     MIN_POINTS,
     NOISE_REVERSAL_SIGMAS,
     REPEAT_TOL,

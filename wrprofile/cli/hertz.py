@@ -12,10 +12,8 @@ Two modes:
 
 from __future__ import annotations
 
-import io
 import json
 import math
-import sys
 
 import numpy as np
 

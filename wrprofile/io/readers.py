@@ -38,7 +38,6 @@ import errno
 import os
 import stat
 import warnings
-from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
