@@ -176,6 +176,20 @@ def test_limit_columns_and_summary(synth, tmp_path, capsys):
     assert df.limits.str.contains("lim").all() and not df.limits.str.contains("unconfirmed").any()
 
 
+def test_yaml_limits_that_bound_one_measure(synth, tmp_path):
+    # a user set in YAML that bounds Sd only: Sh and qR are no checks, so they neither fail nor
+    # leave the verdict unknown
+    pytest.importorskip("yaml")
+    lim = tmp_path / "house.yaml"
+    lim.write_text("name: house\nlimits:\n  - {measure: Sd, lower: 31.0, upper: 33.5, clause: house rule 7}\n")
+    out = tmp_path / "f.csv"
+    assert main(["fleet", *map(str, synth), *FAST_ARGS, "--limits", str(lim), "-o", str(out), "--jobs", "1"]) == 0
+    df = read_table(out)
+    assert df.sh_within_limits.isna().all() and df.qr_within_limits.isna().all()
+    assert df.limits_pass.tolist() == df.sd_within_limits.tolist() == (df.flange_thickness_mm >= 31.0).tolist()
+    assert (df.limits == "house").all()
+
+
 def test_csv_and_parquet_hold_the_same_numbers(synth, tmp_path):
     a = fleet_table(synth[:3], ["60E1"], options=FAST, output=tmp_path / "f.csv")
     b = fleet_table(synth[:3], ["60E1"], options=FAST, output=tmp_path / "f.parquet")

@@ -67,6 +67,55 @@ def test_user_limits_csv(tmp_path):
         Limit("Sd", 1.0, 2.0, 500.0, 400.0)
 
 
+def test_user_limits_yaml(tmp_path):
+    pytest.importorskip("yaml")
+    p = tmp_path / "house.yaml"
+    p.write_text("name: house rules\nlimits:\n  - {measure: Sd, lower: 30, upper: 33, clause: rule 1}\n"
+                 "  - measure: qR\n    lower: 7\n  - {measure: Sh, upper: 36, d_min: 840, d_max: .inf}\n")
+    ls = limit_set(str(p))
+    assert ls.name == "house rules" and len(ls.limits) == 3
+    c = check_measures({"Sd": 29.9, "qR": 7.2, "Sh": 37}, 920, ls)
+    assert c["Sd"].ok is False and c["qR"].ok is True and c["Sh"].ok is False
+    assert "rule 1" in c["Sd"].message() and c["qR"].limit.clause == "user limits house.yaml"
+    assert check_measures({"Sh": 37}, 700, ls)["Sh"].limit is None  # below d_min
+    # the same set as the CSV of the same rules
+    csv_ = tmp_path / "house.csv"
+    csv_.write_text("measure,lower,upper,d_min,d_max,clause\nSd,30,33,,,rule 1\nqR,7,,,,\nSh,,36,840,inf,\n")
+    assert [(x.measure, x.lower, x.upper, x.d_min, x.d_max) for x in read_limits(csv_).limits] == \
+        [(x.measure, x.lower, x.upper, x.d_min, x.d_max) for x in ls.limits]
+    (tmp_path / "list.yml").write_text("- {measure: Sd, lower: 22}\n")
+    assert limit_set(str(tmp_path / "list.yml")).name == "list"
+    for text, match in [("limits: [{measure: Sd, lower: a}]", "not a number"),
+                        ("limits: [{measure: Sd, lower: 3, upper: 2}]", "lower 3"),
+                        ("limits: [{measure: Sd, lowr: 3}]", "unknown key"),
+                        ("limits: [{measure: XX, lower: 1}]", "XX"),
+                        ("limits: []", "no limits"),
+                        ("limit: [{measure: Sd, lower: 1}]", "'limits:'"),
+                        ("limits: {measure: Sd}", "must be a list"),
+                        ("limits: [{measure: Sd, lower: true}]", "not a number"),
+                        ("limits: [measure: Sd\n  - x", "not valid YAML at line")]:
+        p.write_text(text)
+        with pytest.raises(SetupError, match=match):
+            read_limits(p)
+
+
+def test_yaml_limits_without_pyyaml_say_what_to_install(tmp_path, monkeypatch):
+    import builtins
+
+    real = builtins.__import__
+
+    def no_yaml(name, *a, **k):
+        if name == "yaml":
+            raise ImportError("no yaml")
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_yaml)
+    p = tmp_path / "house.yaml"
+    p.write_text("limits: [{measure: Sd, lower: 22}]\n")
+    with pytest.raises(SetupError, match=r"needs PyYAML: pip install 'wrprofile\[yaml\]'.*or give the limits as CSV"):
+        read_limits(p)
+
+
 def test_the_sd_36_wheel_is_flagged_in_the_profile_summary(shared_data, capsys):
     f = str(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")
     assert main(["profile", f]) == 0

@@ -580,7 +580,8 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
             checks = check_measures(values, row["wheel_diameter_mm"], options.limits)
             for meas, col in (("Sh", "sh_within_limits"), ("Sd", "sd_within_limits"), ("qR", "qr_within_limits")):
                 row[col] = checks[meas].ok
-                verdicts.append(checks[meas].ok)
+                if checks[meas].limit is not None:  # a measure the set does not bound is no check
+                    verdicts.append(checks[meas].ok)
             row["limits"] = options.limits.name + ("" if all(lim.confirmed for lim in options.limits.limits)
                                                    else " (values unconfirmed)")
         if options.conicity_limit is not None:

@@ -17,7 +17,8 @@ Two things live here:
   wheelset that cannot run on its treads).  These mark results a person should look at;
   the numbers are still reported.
 
-Numeric core: no pandas, no files except the small CSV of :func:`read_limits` (stdlib ``csv``).
+Numeric core: no pandas, no files except the small CSV or YAML of :func:`read_limits` (stdlib ``csv``;
+PyYAML for YAML, an optional dependency).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from pathlib import Path
 from wrprofile.errors import SetupError
 
 __all__ = ["Limit", "LimitSet", "LimitCheck", "EN15313", "LIMIT_SETS", "limit_set", "read_limits",
-           "check_measures", "plausibility_flags", "CONICITY_PLAUSIBLE_MAX", "FLANGE_CONTACT_PLAUSIBLE_MIN",
+           "check_measures", "plausibility_flags", "YAML_SUFFIXES", "CONICITY_PLAUSIBLE_MAX", "FLANGE_CONTACT_PLAUSIBLE_MIN",
            "MEASURES"]
 
 #: The wheel measures a limit may bound (keys of :func:`check_measures`' ``values``).
@@ -143,8 +144,12 @@ EN15313 = LimitSet("EN15313", (
 LIMIT_SETS = {"EN15313": EN15313}
 
 
+#: File name endings read as YAML by :func:`limit_set` (anything else is read as CSV).
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
 def limit_set(spec) -> LimitSet:
-    """A :class:`LimitSet` by name (:data:`LIMIT_SETS`) or from a CSV file (:func:`read_limits`)."""
+    """A :class:`LimitSet` by name (:data:`LIMIT_SETS`) or from a CSV or YAML file (:func:`read_limits`)."""
     if isinstance(spec, LimitSet):
         return spec
     key = str(spec).strip()
@@ -154,51 +159,113 @@ def limit_set(spec) -> LimitSet:
     p = Path(key)
     if p.is_file():
         return read_limits(p)
-    raise SetupError(f"limits {spec!r}: neither a known set ({', '.join(LIMIT_SETS)}) nor a CSV file; a CSV has "
-                     "the columns measure,lower,upper[,d_min,d_max,clause]")
+    raise SetupError(f"limits {spec!r}: neither a known set ({', '.join(LIMIT_SETS)}) nor a CSV or YAML file; a "
+                     "CSV has the columns measure,lower,upper[,d_min,d_max,clause], a YAML file a list 'limits:' "
+                     "of entries with those keys")
 
 
 def read_limits(path) -> LimitSet:
-    """A user limit set from CSV: columns ``measure,lower,upper`` and optionally ``d_min,d_max,clause`` [mm].
+    """A user limit set from CSV or YAML [mm].
 
-    Empty ``lower``/``upper`` means unbounded; ``d_min``/``d_max`` default to all diameters.
-    Lines starting with ``#`` are comments.  Values are taken as confirmed (they are yours).
+    CSV: columns ``measure,lower,upper`` and optionally ``d_min,d_max,clause``; lines
+    starting with ``#`` are comments.  YAML (``.yaml``/``.yml``, read with PyYAML's
+    ``safe_load``): a mapping with an optional ``name`` and a list ``limits`` of entries with
+    the same keys, or that list alone::
+
+        name: house rules
+        limits:
+          - {measure: Sd, lower: 22, upper: 33, d_min: 840, clause: house rule 4.1}
+          - {measure: qR, lower: 6.5}
+
+    An empty or missing ``lower``/``upper`` means unbounded; ``d_min``/``d_max`` default to all
+    diameters.  Values are taken as confirmed (they are yours).
     """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError:
-        raise SetupError(f"{p}: a limits file must be UTF-8 text (CSV: measure,lower,upper,...)") from None
+        raise SetupError(f"{p}: a limits file must be UTF-8 text (CSV: measure,lower,upper,...; or YAML)") from None
+    if p.suffix.lower() in YAML_SUFFIXES:
+        name, rows = _yaml_rows(p, text)
+    else:
+        name, rows = p.stem, _csv_rows(p, text)
+    out = [_limit_from_row(p, i, r) for i, r in enumerate(rows, start=1)]
+    if not out:
+        raise SetupError(f"{p}: no limits in the file")
+    return LimitSet(name, tuple(out))
+
+
+def _csv_rows(p: Path, text: str) -> list[dict]:
+    """The data rows of a limits CSV as ``{column: text}`` (stdlib ``csv``)."""
     rows = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     reader = csv.DictReader(rows)
     need = {"measure", "lower", "upper"}
     if reader.fieldnames is None or not need <= {f.strip() for f in reader.fieldnames}:
         raise SetupError(f"{p}: a limits CSV needs the header columns measure,lower,upper (optional d_min,d_max,"
                          f"clause); got {reader.fieldnames}")
-    out = []
-    for i, raw in enumerate(reader, start=2):
-        r = {(k or "").strip(): (v or "").strip() for k, v in raw.items()}
+    return [{(k or "").strip(): (v or "").strip() for k, v in raw.items()} for raw in reader]
 
-        def num(key, default):
-            v = r.get(key, "")
-            if v == "":
-                return default
-            try:
-                x = float(v)
-            except ValueError:
-                raise SetupError(f"{p}: data row {i - 1}: {key} {v!r} is not a number [mm]") from None
-            if not math.isfinite(x) and not (key == "d_max" and x == math.inf):
-                raise SetupError(f"{p}: data row {i - 1}: {key} {v!r} must be finite")
-            return x
 
+def _yaml_rows(p: Path, text: str) -> tuple[str, list[dict]]:
+    """The name and the entries of a limits YAML file."""
+    try:
+        import yaml
+    except ImportError:
+        raise SetupError(f"{p}: reading limits from YAML needs PyYAML: pip install 'wrprofile[yaml]' (or pyyaml), "
+                         "or give the limits as CSV (measure,lower,upper,d_min,d_max,clause)") from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        where = getattr(exc, "problem_mark", None)
+        at = f" at line {where.line + 1}" if where is not None else ""
+        raise SetupError(f"{p}: not valid YAML{at} ({getattr(exc, 'problem', None) or exc})") from None
+    name = p.stem
+    if isinstance(doc, dict):
+        unknown = set(doc) - {"name", "limits"}
+        if unknown or "limits" not in doc:
+            raise SetupError(f"{p}: a limits YAML file is a mapping with 'limits:' (a list) and an optional 'name:'; "
+                             f"got the keys {sorted(map(str, doc))}")
+        name = str(doc.get("name") or name)
+        doc = doc["limits"]
+    if doc is None:
+        doc = []
+    if not isinstance(doc, list) or not all(isinstance(e, dict) for e in doc):
+        raise SetupError(f"{p}: 'limits' must be a list of entries such as "
+                         "{measure: Sd, lower: 22, upper: 33, d_min: 840, clause: rule 4.1}")
+    rows = []
+    for i, e in enumerate(doc, start=1):
+        bad = set(map(str, e)) - {"measure", "lower", "upper", "d_min", "d_max", "clause"}
+        if bad:
+            raise SetupError(f"{p}: entry {i}: unknown key(s) {sorted(bad)} (measure, lower, upper, d_min, d_max, "
+                             "clause)")
+        rows.append({str(k): "" if v is None else v for k, v in e.items()})
+    return name, rows
+
+
+def _limit_from_row(p: Path, i: int, r: dict) -> Limit:
+    """One :class:`Limit` from a CSV row or YAML entry ``r`` (numbers or their text; "" for none)."""
+
+    def num(key, default):
+        v = r.get(key, "")
+        if isinstance(v, str) and v.strip() == "":
+            return default
+        if isinstance(v, bool):
+            raise SetupError(f"{p}: data row {i}: {key} {v!r} is not a number [mm]")
         try:
-            out.append(Limit(r["measure"], num("lower", None), num("upper", None), num("d_min", 0.0),
-                             num("d_max", math.inf), r.get("clause") or f"user limits {p.name}", True))
-        except SetupError as exc:
-            raise SetupError(f"{p}: data row {i - 1}: {exc}") from None
-    if not out:
-        raise SetupError(f"{p}: no limits in the file")
-    return LimitSet(p.stem, tuple(out))
+            x = float(v)
+        except (TypeError, ValueError):
+            raise SetupError(f"{p}: data row {i}: {key} {v!r} is not a number [mm]") from None
+        if not math.isfinite(x) and not (key == "d_max" and x == math.inf):
+            raise SetupError(f"{p}: data row {i}: {key} {v!r} must be finite")
+        return x
+
+    try:
+        return Limit(str(r.get("measure", "")).strip(), num("lower", None), num("upper", None), num("d_min", 0.0),
+                     num("d_max", math.inf), str(r.get("clause") or "").strip() or f"user limits {p.name}", True)
+    except SetupError as exc:
+        if str(exc).startswith(f"{p}:"):
+            raise
+        raise SetupError(f"{p}: data row {i}: {exc}") from None
 
 
 def check_measures(values: dict, diameter: float, limits: LimitSet = EN15313) -> dict[str, LimitCheck]:

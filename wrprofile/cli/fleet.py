@@ -50,9 +50,10 @@ def register(sub) -> None:
     p.add_argument("--smoothing", type=_smoothing_arg, default=None, metavar="auto|gcv|LAM",
                    help="smoothing of measured profiles: auto (noise level, default), gcv, or a strength >= 0 "
                         "(0 interpolates)")
-    p.add_argument("--limits", metavar="EN15313|FILE.csv",
-                   help="maintenance limits of Sh, Sd, qR by wheel diameter: EN15313 or a CSV "
-                        "(measure,lower,upper[,d_min,d_max,clause]); adds pass/fail columns")
+    p.add_argument("--limits", metavar="EN15313|FILE.csv|FILE.yaml",
+                   help="maintenance limits of Sh, Sd, qR by wheel diameter: EN15313, a CSV "
+                        "(measure,lower,upper[,d_min,d_max,clause]) or a YAML file (a list 'limits:' of entries "
+                        "with those keys); adds pass/fail columns")
     p.add_argument("--conicity-limit", type=float, metavar="TANGE",
                    help="largest admissible equivalent conicity at the reference amplitude (e.g. 0.4)")
     p.add_argument("-o", "--output", metavar="OUT.csv|OUT.parquet", help="write the table (CSV or Parquet)")
