@@ -49,6 +49,10 @@ def test_bad_files_become_error_rows(fleet_dir):
     assert "Sd 36.16 mm outside" in flags and "EN 15313" in flags and "unconfirmed" in flags
     assert "equivalent conicity" in flags and "above 1" in flags
     assert by["avg_wheel.whl"]["flags"] is None
+    # the header facts for trends: the measurement date (MiniProf Date/Time, day first) and the stock
+    assert by["left-wheel-v1-pre-dry.whl"]["measured_at"] == "2015-07-08T10:01:22"
+    assert by["left-wheel-v1-pre-dry.whl"]["stock"] == "Talent"
+    assert by["Car7216_0001r.whl"]["measured_at"] is None  # the old layout has no date
     m = by["MBench_S1002_v3.prw"]
     assert m["reference_amplitude_mm"] == 3.0 and 0.12 < m["tan_gamma_e_reference"] < 0.25
 

@@ -336,3 +336,27 @@ def test_review_13_csv_step_names_a_column_header_without_metadata(tmp_path):
     assert read_profile(named).provenance.steps[1].startswith("read column header y_mm,z_mm, no '#' metadata, ")
     assert read_profile(plain).provenance.steps[1].startswith("read plain columns without header, ")
     assert read_profile(meta).provenance.steps[1].startswith("read canonical CSV with '# key: value' header, ")
+
+
+# ---------------------------------------------------------------------------- header facts
+def test_measurement_date_is_read_day_first():
+    from wrprofile.io.miniprof import measured_at
+
+    assert measured_at("08/07/2015", "10:01:22") == "2015-07-08T10:01:22"  # MiniProf: dd/mm/yyyy
+    assert measured_at("26/08/2014") == "2014-08-26"
+    assert measured_at("8.7.2015", "9:05") == "2015-07-08T09:05:00"
+    assert measured_at("2015-07-08", "10:01") == "2015-07-08T10:01:00"
+    for bad in ("07/13/2015", "31/06/2015", "2015", "", None, "08/07/15"):
+        assert measured_at(bad) is None
+    assert measured_at("08/07/2015", "25:00") is None
+
+
+def test_a_date_that_is_not_one_is_left_out_with_a_warning(tmp_path, shared_data):
+    text = (shared_data / "contact" / "left-wheel-v1-pre-dry.whl").read_text(encoding="latin-1")
+    assert "Date=08/07/2015" in text
+    f = tmp_path / "w.whl"
+    f.write_text(text.replace("Date=08/07/2015", "Date=07/13/2015"), encoding="latin-1")
+    p = read_profile(f)
+    assert p.provenance.fact("measured_at") is None and p.provenance.fact("stock") == "Talent"
+    warn = [s for s in p.provenance.steps if s.startswith("warning: header Date=")]
+    assert len(warn) == 1 and "'07/13/2015'" in warn[0] and "dd/mm/yyyy" in warn[0]

@@ -223,6 +223,21 @@ def test_review_11_side_survives_every_writer(tmp_path, shared_data, ext):
     assert read_profile(rail).side == "left"
 
 
+@pytest.mark.parametrize("ext", WHEEL_EXT)
+def test_header_facts_survive_every_writer(tmp_path, shared_data, ext):
+    # identifiers, diameter and the measurement date: under MiniProf's own keys, in the CSV
+    # sidecar, and as '! fact NAME: VALUE' / '# fact NAME: VALUE' lines in SIMPACK and KPF
+    w = read_profile(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")
+    facts = dict(w.provenance.facts)
+    assert facts["measured_at"] == "2015-07-08T10:01:22" and facts["stock"] == "Talent"
+    assert facts["wheel_diameter_mm"] == "719.1924"
+    back = read_profile(write_profile(w, tmp_path / f"lw{ext}"))
+    assert dict(back.provenance.facts) == facts
+    # a profile without facts writes none (a standard wheel: no measurement date invented)
+    s = read_profile(write_profile(standard_profile("S1002"), tmp_path / f"s{ext}"))
+    assert s.provenance.fact("measured_at") is None and s.provenance.fact("stock") is None
+
+
 @pytest.mark.parametrize("ext", RAIL_EXT)
 @pytest.mark.parametrize("lam", [0.0, 0.5, "gcv", None])
 def test_review_11_smoothing_survives_every_writer(tmp_path, shared_data, ext, lam):

@@ -52,7 +52,7 @@ __all__ = ["FleetOptions", "Pair", "Task", "analyse_wheel", "analyse_task", "ana
 #: Columns of a fleet table, in order (units in the names).
 COLUMNS = (
     "file", "rail_file", "pair_side", "setup", "status", "error_type", "error",
-    "wheel", "side", "stock", "vehicle", "axle", "wheel_id", "noise_mm", "r0_mm", "wheel_diameter_mm",
+    "wheel", "side", "stock", "vehicle", "axle", "wheel_id", "measured_at", "noise_mm", "r0_mm", "wheel_diameter_mm",
     "flange_height_mm", "flange_thickness_mm", "qr_mm", "max_flange_angle_deg",
     "rail", "rail_head_width_mm", "rail_position", "inclination", "roll", "tg_minus_sr_mm", "reference_amplitude_mm",
     "tan_gamma_e_reference", "tan_gamma_e_1mm", "tan_gamma_e_2mm", "tan_gamma_e_3mm", "tan_gamma_e_4mm",
@@ -65,7 +65,7 @@ COLUMNS = (
 KEY_COLUMNS = ("file", "rail_file", "pair_side", "setup")
 #: Text columns that may carry file names or user text: escaped against spreadsheet formulas in CSV.
 TEXT_COLUMNS = ("file", "rail_file", "pair_side", "setup", "error_type", "error", "wheel", "side", "stock", "vehicle",
-                "axle", "wheel_id", "rail", "rail_position",
+                "axle", "wheel_id", "measured_at", "rail", "rail_position",
                 "inclination", "roll", "jump_y_mm", "smoothing", "flags", "limits", "notes")
 _INT_COLUMNS = ("n_jumps",)
 _BOOL_COLUMNS = ("sh_within_limits", "sd_within_limits", "qr_within_limits", "conicity_within_limit", "limits_pass")
@@ -508,7 +508,7 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
     row["wheel"], row["side"] = wheel.name, wheel.side
     row["smoothing"] = wheel.smoothing_description
     row["noise_mm"] = getattr(wheel, "noise_mm", None)
-    row.update({k: wheel.provenance.fact(k) for k in ("stock", "vehicle", "axle", "wheel_id")})
+    row.update({k: wheel.provenance.fact(k) for k in ("stock", "vehicle", "axle", "wheel_id", "measured_at")})
     if m is not None:
         row.update(flange_height_mm=m.flange_height, flange_thickness_mm=m.flange_thickness, qr_mm=m.qr,
                    max_flange_angle_deg=m.max_flange_angle_deg)

@@ -18,7 +18,7 @@ import numpy as np
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
 
-__all__ = ["RawProfile", "read_text", "read_text_and_encoding", "parse_rows", "numeric_block", "head_lines",
+__all__ = ["fact_notes", "fact_from_note", "RawProfile", "read_text", "read_text_and_encoding", "parse_rows", "numeric_block", "head_lines",
            "split_numbers", "split_numbers_comment", "decimal_comma_rows", "NUMBER_SPLIT", "MAX_FILE_BYTES",
            "smoothing_text", "parse_smoothing"]
 
@@ -351,3 +351,18 @@ def parse_smoothing(text: str, where: str):
     if not (v >= 0 and v < float("inf")):
         raise ProfileFormatError(f"{where}: smoothing {text.strip()!r} must be auto, gcv or a number >= 0")
     return v
+
+
+def fact_notes(profile) -> list[str]:
+    """``fact NAME: VALUE`` texts of the profile's header facts, for the comment lines of formats
+    without keys for them (SIMPACK ``!``, KPF ``#``); :func:`fact_from_note` reads them back."""
+    return [f"fact {k}: {v}".replace("\n", " ") for k, v in profile.provenance.facts]
+
+
+def fact_from_note(key: str, value: str) -> tuple[str, str] | None:
+    """``(name, value)`` of a ``fact NAME: VALUE`` comment (``key`` is the text before the colon), else None."""
+    head, _, name = key.strip().partition(" ")
+    name = name.strip()
+    if head.lower() != "fact" or not name or not name.replace("_", "").isalnum() or not value.strip():
+        return None
+    return name, value.strip()

@@ -105,12 +105,16 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         A row that is not numbers, a row with one number, or no data rows.
     """
     header: dict[str, list[str]] = {}
+    facts: dict[str, str] = {}
     sidecar = read_sidecar(path)
     if sidecar:
         for key, value in sidecar.items():
             key = str(key).strip().lower()
             if key == "steps":
                 header["step"] = [str(v) for v in value or ()]
+            elif key == "facts":  # the header facts of the profile's source (identifiers, diameter, date)
+                if isinstance(value, dict):
+                    facts = {str(k): str(v) for k, v in value.items() if v is not None and str(v).strip()}
             elif key not in ("table", "wrprofile_version", "columns") and value is not None:
                 header[key] = [str(value).lower() if isinstance(value, bool) else str(value)]
     names: list[str] | None = None
@@ -266,6 +270,7 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
         analytic=analytic,
         smoothing=smoothing,
         smoothing_reason=f"the CSV header smoothing: {h.get('smoothing', '')}",
+        facts=facts,
     )
 
 
@@ -335,6 +340,8 @@ def csv_sidecar(profile: Profile) -> dict:
         meta["file"] = prov.file
     if prov.format:
         meta["format"] = prov.format
+    if prov.facts:  # what the source's header said about the measured object (read back as facts)
+        meta["facts"] = dict(prov.facts)
     meta["steps"] = [st.replace("\n", " ") for st in prov.steps]
     meta["generator"] = f"{_GENERATOR} {__version__}"
     return meta

@@ -23,7 +23,8 @@ from pathlib import Path
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import RawProfile, head_lines, numeric_block, parse_rows, parse_smoothing, smoothing_text
+from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, parse_rows,
+                               parse_smoothing, smoothing_text)
 from wrprofile.profile import Profile
 
 __all__ = ["parse_kpf_text", "format_kpf"]
@@ -39,6 +40,7 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
     items = []
     comments = []
     notes: dict = {}  # "# side: left" / "# smoothing: 0.0" comment lines written by wrprofile
+    facts: dict = {}  # "# fact stock: Talent" lines: the header facts of the profile's source
     head, offset, _ = head_lines(text, lambda ln: not ln.partition("#")[0].strip())
     block = numeric_block(text[offset:]) if offset < len(text) else None  # the fast path: only rows of numbers
     lines = [ln for _, ln in head] if block is not None else text.splitlines()
@@ -49,6 +51,8 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
             k, sep, v = comment.partition(":")
             if not body.strip() and sep and k.strip().lower() in ("side", "smoothing"):
                 notes[k.strip().lower()] = (v.strip(), lineno)
+            elif not body.strip() and sep and (fact := fact_from_note(k, v)) is not None:
+                facts.setdefault(*fact)
         s = body.strip()
         if s:
             items.append((lineno, s))
@@ -95,6 +99,7 @@ def parse_kpf_text(text: str, path: Path) -> RawProfile:
         side=side,
         smoothing=smoothing,
         smoothing_reason=why,
+        facts=facts,
     )
 
 
@@ -108,6 +113,7 @@ def format_kpf(profile: Profile, file_name: str) -> str:
         f"# side: {profile.side}",
         f"# smoothing: {smoothing_text(profile)}",
     ]
+    head += [f"# {t}" for t in fact_notes(profile)]
     head += [f"# step: {s}" for s in profile.provenance.steps]
     Y, Z = -profile.y[::-1], profile.z[::-1]
     rows = [f"{a:.10f} {b:.10f}" for a, b in zip(Y, Z)]

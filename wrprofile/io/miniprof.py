@@ -29,14 +29,18 @@ The wheel diameter at the taping line (``DiameterTaperline``; not ``WheelDiamete
 which is the lateral position of the taping line, 70 mm) and the identifiers (``Stock``,
 ``CarNo``/``Car Number``, ``AxleNo``/``Axle Number``, ``WheelID``/``Wheel ID``, ``Side``)
 become :attr:`wrprofile.profile.Provenance.facts`; the diameter sets r0 of that wheel in a
-wheelset unless r0 is given (:func:`wrprofile.assembly.r0_from_header`).
+wheelset unless r0 is given (:func:`wrprofile.assembly.r0_from_header`).  ``Date``/``Time``
+become the fact ``measured_at`` (ISO 8601, :func:`measured_at`: MiniProf writes day first).
 
 Text after the numbers of a data row (``25.591 -33.80 -1.8352 -0.1385  add point to extend
 gauge face``) is a comment, kept in the provenance with its line number.
 
 Writing (:func:`format_miniprof`): keyword layout, ``ColumnDef=X,Y``, the conventions
 above, 10 decimals; ``Side=L|R`` and a ``Smoothing=auto|gcv|VALUE`` key (not a MiniProf
-key: wrprofile's smoothing, ``0.0`` for an interpolated or analytic profile), both read back.
+key: wrprofile's smoothing, ``0.0`` for an interpolated or analytic profile), both read back;
+the header facts under their keys (``Stock``, ``CarNo``, ``AxleNo``, ``WheelID``,
+``DiameterTaperline``) and ``Date``/``Time`` of the measurement where the profile has one (a
+standard or generated profile, never measured, is written without a date: none is invented).
 """
 
 from __future__ import annotations
@@ -133,13 +137,46 @@ def _base(path: Path, layout: str, steps: list[str], meta: dict) -> dict:
     )
 
 
+#: Fact names -> the MiniProf keyword-layout keys :func:`format_miniprof` writes them under.
+_FACT_KEYS_OUT = (("stock", "Stock"), ("vehicle", "CarNo"), ("axle", "AxleNo"), ("wheel_id", "WheelID"),
+                  ("wheel_diameter_mm", "DiameterTaperline"))
 #: Header keys of the identifiers -> fact names (keyword layout and old layout labels).
 _ID_KEYS = {"stock": "stock", "carno": "vehicle", "car number": "vehicle", "axleno": "axle", "axle number": "axle",
             "wheelid": "wheel_id", "wheel id": "wheel_id", "side": "side"}
 
 
+_DATE_FORMS = ((re.compile(r"(\d{1,2})[/.](\d{1,2})[/.](\d{4})"), (3, 2, 1)),  # dd/mm/yyyy, dd.mm.yyyy
+               (re.compile(r"(\d{4})-(\d{1,2})-(\d{1,2})"), (1, 2, 3)))  # yyyy-mm-dd (ISO 8601)
+_TIME_FORM = re.compile(r"(\d{1,2}):(\d{2})(?::(\d{2}))?")
+
+
+def measured_at(date: str | None, time_: str | None = None) -> str | None:
+    """The header's ``Date`` (and ``Time``) as ISO 8601 ``YYYY-MM-DD[THH:MM:SS]``, or None.
+
+    MiniProf for Windows writes its dates day first, ``dd/mm/yyyy`` (its calibration date
+    ``MPCalDate=26/08/2014`` shows the order), so ``08/07/2015`` is 8 July 2015; ISO dates
+    ``yyyy-mm-dd`` are read as well.  A date that is not a calendar date in that order
+    (``07/13/2015``) is None: the caller says so, it does not guess another order.
+    """
+    d = (date or "").strip()
+    for rx, order in _DATE_FORMS:
+        m = rx.fullmatch(d)
+        if m:
+            y, mo, da = (int(m.group(i)) for i in order)
+            break
+    else:
+        return None
+    t = _TIME_FORM.fullmatch((time_ or "").strip())
+    try:
+        if t:
+            return datetime(y, mo, da, int(t.group(1)), int(t.group(2)), int(t.group(3) or 0)).isoformat()
+        return datetime(y, mo, da).date().isoformat()
+    except ValueError:  # month 13, 31 June, hour 25 ...
+        return None
+
+
 def _facts(meta: dict, path: Path) -> tuple[dict, list[str]]:
-    """Header facts (wheel diameter, identifiers) and the steps saying what was taken."""
+    """Header facts (wheel diameter, identifiers, measurement date) and the steps saying what was taken."""
     facts: dict = {}
     steps: list[str] = []
     for k, v in meta.items():
@@ -147,6 +184,14 @@ def _facts(meta: dict, path: Path) -> tuple[dict, list[str]]:
         v = str(v).strip()
         if name and v and name not in facts:
             facts[name] = v
+    date, time_ = meta.get("Date"), meta.get("Time")
+    if date not in (None, ""):
+        when = measured_at(str(date), None if time_ is None else str(time_))
+        if when is not None:
+            facts["measured_at"] = when
+        else:
+            steps.append(f"warning: header Date={date!r}" + (f" Time={time_!r}" if time_ else "") + " is not a "
+                         "date in MiniProf's order dd/mm/yyyy (or yyyy-mm-dd): the measurement date is left out")
     d = meta.get("DiameterTaperline")
     if d not in (None, ""):
         try:
@@ -462,7 +507,12 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
     """MiniProf keyword-layout text of a canonical profile (``X = y + 70, Y = z`` wheels; ``X = -y, Y = -z`` rails)."""
     from wrprofile import __version__
 
-    now = datetime.now()
+    prov = profile.provenance
+    when = prov.fact("measured_at")  # Date/Time: the measurement's; none for a profile never measured
+    try:
+        stamp = datetime.fromisoformat(when) if when else None
+    except ValueError:
+        stamp = None
     if profile.kind == "wheel":
         x, yv = profile.y + 70.0, profile.z
     else:
@@ -472,10 +522,15 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
         f"FileName={file_name}",
         "ProgramName=wrprofile",
         f"ProgramVer={__version__}",
-        f"Date={now:%d/%m/%Y}",
-        f"Time={now:%H:%M:%S}",
-        f"Comment={comment}",
-        f"Side={'L' if profile.side == 'left' else 'R'}",
+    ]
+    if stamp is not None:
+        head.append(f"Date={stamp:%d/%m/%Y}")
+        if "T" in when:  # a measurement date without a time gets none
+            head.append(f"Time={stamp:%H:%M:%S}")
+    head += [f"Comment={comment}", f"Side={'L' if profile.side == 'left' else 'R'}"]
+    # the header facts the reader takes, written back under their MiniProf keys (nothing is lost in a round trip)
+    head += [f"{key}={prov.fact(name)}" for name, key in _FACT_KEYS_OUT if prov.fact(name)]
+    head += [
         "Xoffset=0.0000",
         "Yoffset=0.0000",
         "ColumnDef=X,Y",

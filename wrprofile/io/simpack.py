@@ -41,7 +41,8 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import RawProfile, head_lines, numeric_block, parse_rows, parse_smoothing, smoothing_text
+from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, parse_rows,
+                               parse_smoothing, smoothing_text)
 from wrprofile.profile import Profile
 
 __all__ = ["parse_simpack_text", "format_simpack", "apply_spline_options", "looks_like_simpack"]
@@ -102,6 +103,7 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
     header: dict = {}
     spline: dict = {}
     notes: dict = {}  # "! side: left" / "! smoothing: 0.0" comment lines written by wrprofile
+    facts: dict = {}  # "! fact stock: Talent" lines: the header facts of the profile's source
     items: list[tuple[int, str]] = []
     masked = 0
     section: list[str] = []
@@ -115,6 +117,8 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
             k, sep, v = raw[1:].partition(":")
             if sep and k.strip().lower() in ("side", "smoothing"):
                 notes[k.strip().lower()] = (v.strip(), lineno)
+            elif sep and (fact := fact_from_note(k, v)) is not None:
+                facts.setdefault(*fact)
             continue
         s = raw.split("!", 1)[0].strip()
         if not s:
@@ -208,6 +212,7 @@ def parse_simpack_text(text: str, path: Path) -> RawProfile:
         side=side,
         smoothing=smoothing,
         smoothing_reason=why,
+        facts=facts,
     )
 
 
@@ -294,6 +299,7 @@ def format_simpack(profile: Profile, file_name: str) -> str:
         f"! File Name : {file_name}",
     ]
     lines += [f"! side: {profile.side}"]
+    lines += [f"! {t}" for t in fact_notes(profile)]
     if not interpolated and profile.smoothing is not None:
         lines += [f"! smoothing: {smoothing_text(profile)}"]
     lines += [f"! step: {s}" for s in profile.provenance.steps]
