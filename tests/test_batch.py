@@ -192,6 +192,14 @@ def test_yaml_limits_that_bound_one_measure(synth, tmp_path):
     assert df.sh_within_limits.isna().all() and df.qr_within_limits.isna().all()
     assert df.limits_pass.tolist() == df.sd_within_limits.tolist() == (df.flange_thickness_mm >= 31.0).tolist()
     assert (df.limits == "house").all()
+    # bounded, but not at these wheels' diameter (920 mm): the verdict stays open, however conicity reads
+    lim.write_text("limits:\n  - {measure: Sd, lower: 31.0, d_min: 1000}\n")
+    assert main(["fleet", *map(str, synth[:2]), *FAST_ARGS, "--limits", str(lim), "--conicity-limit", "5",
+                 "-o", str(out), "--jobs", "1"]) == 0
+    df = read_table(out)
+    assert df.sd_within_limits.isna().all() and df.conicity_within_limit.all() and df.limits_pass.isna().all()
+    meta = json.loads((tmp_path / "f.csv.json").read_text())
+    assert meta["methods"]["limits"] == "house: user limits house.yaml"  # a user set: no 'unconfirmed'
 
 
 def test_csv_and_parquet_hold_the_same_numbers(synth, tmp_path):

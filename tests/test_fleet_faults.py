@@ -118,11 +118,12 @@ def test_no_dask_worker_outlives_a_killed_parent(many_wheels, tmp_path):
     _wait_rows(out, 1, proc)
     kids = _children(proc.pid)
     kids += [g for k in kids for g in _children(k)]
-    assert len(kids) >= 2  # the cluster's workers
+    workers = [k for k in kids if b"spawn_main" in Path(f"/proc/{k}/cmdline").read_bytes()]
+    assert len(workers) == 2, kids  # the cluster's two worker processes (beside multiprocessing's tracker)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=10)
     t0 = time.monotonic()
-    while [k for k in kids if _alive(k)] and time.monotonic() - t0 < 10.0:
+    while [k for k in kids if _alive(k)] and time.monotonic() - t0 < 10.0:  # about 1 s here; CI may be slower
         time.sleep(0.1)
     assert [k for k in kids if _alive(k)] == []
     assert read_table(out).status.eq("ok").all()  # the finished rows are a valid table

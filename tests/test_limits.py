@@ -99,6 +99,43 @@ def test_user_limits_yaml(tmp_path):
             read_limits(p)
 
 
+def test_limits_files_refuse_what_would_be_silently_wrong(tmp_path):
+    pytest.importorskip("yaml")
+    csv_, yml = tmp_path / "h.csv", tmp_path / "h.yaml"
+    cases = [
+        (csv_, "measure,lower,upper,dmin\nSd,22,33,840\n", r"unknown column\(s\) \['dmin'\]"),
+        (csv_, "measure,lower,upper\nSd,22,33,840\n", "data row 1 has more cells than the header"),
+        (csv_, "measure,lower,upper,d_min,d_max\nSd,22,33,,\nSd,25,33,760,840\n",
+         "data rows 1 and 2 both bound Sd for wheel diameters 760-840 mm"),
+        (yml, "limits:\n  - {measure: Sd, lower: 22}\n  - {measure: Sd, lower: 25, d_min: 760}\n",
+         "entries 1 and 2 both bound Sd"),
+        (yml, "limits:\n  - {measure: Sd, lower: 1, lower: 30}\n", "the key 'lower' appears twice"),
+        (yml, "limits: []\nlimits: [{measure: Sd, lower: 1}]\n", "the key 'limits' appears twice"),
+        (yml, "limits:\n  - {measure: Sd, lower: 1:40}\n", r"entry 1: lower '1:40' is not a number"),
+        (yml, "limits:\n  - {measure: Sd, lower: 0x16}\n", "is not a number"),
+        (yml, "limits:\n  - {lower: 22}\n", "entry 1 has no measure"),
+        (yml, "limits:\n  - {measure: sd, lower: 22}\n", "did you mean Sd"),
+        (yml, "limits:\n  - {measure: Sd, lower: 22, clause: [a, b]}\n", "clause must be one value"),
+        (yml, "measure,lower,upper\nSd,22,33\n", r"name it \.csv"),
+        (yml, "limits:\n  - 5\n", "entry 1 is '5', not a mapping"),
+    ]
+    for f, text, match in cases:
+        f.write_text(text)
+        with pytest.raises(SetupError, match=match):
+            read_limits(f)
+    # what is fine: a byte-order mark (Excel's CSV UTF-8), infinite bounds as no bound, YAML null
+    csv_.write_bytes("\ufeffmeasure,lower,upper\nSd,22,inf\n".encode("utf-8"))
+    (lim,) = read_limits(csv_).limits
+    assert lim.measure == "Sd" and lim.lower == 22 and lim.upper is None
+    yml.write_text("limits:\n  - {measure: Sd, lower: -.inf, upper: 33, d_max: .inf, clause: ~}\n")
+    (lim,) = read_limits(yml).limits
+    assert lim.lower is None and lim.upper == 33 and lim.d_max == math.inf and lim.clause == "user limits h.yaml"
+    with pytest.raises(SetupError, match="no such file"):
+        limit_set(str(tmp_path / "missing.yaml"))
+    with pytest.raises(SetupError, match="cannot read the limits file"):
+        read_limits(tmp_path)
+
+
 def test_yaml_limits_without_pyyaml_say_what_to_install(tmp_path, monkeypatch):
     import builtins
 

@@ -580,7 +580,9 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
             checks = check_measures(values, row["wheel_diameter_mm"], options.limits)
             for meas, col in (("Sh", "sh_within_limits"), ("Sd", "sd_within_limits"), ("qR", "qr_within_limits")):
                 row[col] = checks[meas].ok
-                if checks[meas].limit is not None:  # a measure the set does not bound is no check
+                # a measure the set bounds at no diameter is no check; one it bounds, but not at this
+                # wheel's diameter, leaves the verdict open (None)
+                if any(lim.measure == meas for lim in options.limits.limits):
                     verdicts.append(checks[meas].ok)
             row["limits"] = options.limits.name + ("" if all(lim.confirmed for lim in options.limits.limits)
                                                    else " (values unconfirmed)")
@@ -616,7 +618,7 @@ def fleet_metadata(options: FleetOptions = FleetOptions(), *, rails=None, pairin
             "equivalent conicity": "EN 15302 reference method (closed-form wavelength integral) at 1-4 mm and at "
                                    "the EN 14363 reference amplitude from TG - SR",
             "smoothing": "measured profiles: smoothing spline at the estimated noise level (docs/measured.md)",
-            "limits": "EN 15313:2016 6.2 values unconfirmed (docs/fleet.md)" if options.limits is not None else None,
+            "limits": _limits_said(options.limits),
         },
         "key_columns": list(KEY_COLUMNS),
         "columns": list(COLUMNS),
@@ -627,6 +629,16 @@ def fleet_metadata(options: FleetOptions = FleetOptions(), *, rails=None, pairin
         "text_cells": "a text cell starting with = + - @ (or tab/CR) has a leading ' against spreadsheet formulas "
                       "(OWASP CSV injection rule); wrprofile.batch.read_table removes it",
     }
+
+
+def _limits_said(limits) -> str | None:
+    """The limit set of a run, for the table's metadata: its name and whether its values are confirmed."""
+    if limits is None:
+        return None
+    confirmed = all(lim.confirmed for lim in limits.limits)
+    clauses = sorted({lim.clause for lim in limits.limits})
+    return (f"{limits.name}: " + "; ".join(clauses)
+            + ("" if confirmed else " - values unconfirmed (docs/fleet.md, 'Limits')"))
 
 
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")

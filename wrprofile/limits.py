@@ -144,8 +144,12 @@ EN15313 = LimitSet("EN15313", (
 LIMIT_SETS = {"EN15313": EN15313}
 
 
-#: File name endings read as YAML by :func:`limit_set` (anything else is read as CSV).
+#: File name endings :func:`read_limits` reads as YAML (anything else is read as CSV).
 YAML_SUFFIXES = (".yaml", ".yml")
+#: The keys of a limit (CSV columns, YAML entry keys).
+_LIMIT_KEYS = ("measure", "lower", "upper", "d_min", "d_max", "clause")
+#: Texts of an empty value (no bound; YAML's null spellings too).
+_EMPTY = ("", "~", "null", "Null", "NULL")
 
 
 def limit_set(spec) -> LimitSet:
@@ -159,6 +163,9 @@ def limit_set(spec) -> LimitSet:
     p = Path(key)
     if p.is_file():
         return read_limits(p)
+    if p.suffix.lower() in (".csv", *YAML_SUFFIXES) or "/" in key or "\\" in key:
+        raise SetupError(f"limits {key}: no such file (give the path of a CSV or YAML limits file, or "
+                         f"{', '.join(LIMIT_SETS)})")
     raise SetupError(f"limits {spec!r}: neither a known set ({', '.join(LIMIT_SETS)}) nor a CSV or YAML file; a "
                      "CSV has the columns measure,lower,upper[,d_min,d_max,clause], a YAML file a list 'limits:' "
                      "of entries with those keys")
@@ -168,42 +175,76 @@ def read_limits(path) -> LimitSet:
     """A user limit set from CSV or YAML [mm].
 
     CSV: columns ``measure,lower,upper`` and optionally ``d_min,d_max,clause``; lines
-    starting with ``#`` are comments.  YAML (``.yaml``/``.yml``, read with PyYAML's
-    ``safe_load``): a mapping with an optional ``name`` and a list ``limits`` of entries with
-    the same keys, or that list alone::
+    starting with ``#`` are comments.  YAML (``.yaml``/``.yml``, PyYAML): a mapping with an
+    optional ``name`` and a list ``limits`` of entries with the same keys, or that list alone::
 
         name: house rules
         limits:
           - {measure: Sd, lower: 22, upper: 33, d_min: 840, clause: house rule 4.1}
           - {measure: qR, lower: 6.5}
 
-    An empty or missing ``lower``/``upper`` means unbounded; ``d_min``/``d_max`` default to all
-    diameters.  Values are taken as confirmed (they are yours).
+    The YAML values are read as plain text and then as numbers, without YAML 1.1's implicit
+    types (``1:40`` is not the base-60 number 100, ``0x16`` not 22); ``.inf`` is infinity.  An
+    empty or missing ``lower``/``upper`` (or an infinite one) means unbounded;
+    ``d_min``/``d_max`` default to all diameters.  Two limits of one measure whose diameter
+    bands overlap are refused (only one could apply).  Values are taken as confirmed (they are
+    yours).
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a byte-order mark (Excel's "CSV UTF-8") is not a column
     except UnicodeDecodeError:
         raise SetupError(f"{p}: a limits file must be UTF-8 text (CSV: measure,lower,upper,...; or YAML)") from None
+    except OSError as exc:
+        raise SetupError(f"{p}: cannot read the limits file ({exc.strerror or exc})") from None
     if p.suffix.lower() in YAML_SUFFIXES:
-        name, rows = _yaml_rows(p, text)
+        name, rows, what = *_yaml_rows(p, text), "entry"
     else:
-        name, rows = p.stem, _csv_rows(p, text)
-    out = [_limit_from_row(p, i, r) for i, r in enumerate(rows, start=1)]
+        name, rows, what = p.stem, _csv_rows(p, text), "data row"
+    out = [_limit_from_row(p, f"{what} {i}", r) for i, r in enumerate(rows, start=1)]
     if not out:
         raise SetupError(f"{p}: no limits in the file")
+    _refuse_overlaps(p, what, out)
     return LimitSet(name, tuple(out))
 
 
 def _csv_rows(p: Path, text: str) -> list[dict]:
     """The data rows of a limits CSV as ``{column: text}`` (stdlib ``csv``)."""
     rows = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
-    reader = csv.DictReader(rows)
-    need = {"measure", "lower", "upper"}
-    if reader.fieldnames is None or not need <= {f.strip() for f in reader.fieldnames}:
+    reader = csv.DictReader(rows, restkey="\0extra")
+    names = [f.strip() for f in reader.fieldnames or []]
+    if not {"measure", "lower", "upper"} <= set(names):
         raise SetupError(f"{p}: a limits CSV needs the header columns measure,lower,upper (optional d_min,d_max,"
                          f"clause); got {reader.fieldnames}")
-    return [{(k or "").strip(): (v or "").strip() for k, v in raw.items()} for raw in reader]
+    unknown = [n for n in names if n not in _LIMIT_KEYS]
+    if unknown:
+        raise SetupError(f"{p}: unknown column(s) {unknown} in the header; the columns are {','.join(_LIMIT_KEYS)}")
+    out = []
+    for i, raw in enumerate(reader, start=1):
+        if "\0extra" in raw:
+            raise SetupError(f"{p}: data row {i} has more cells than the header ({len(names)} columns: "
+                             f"{','.join(names)})")
+        out.append({(k or "").strip(): (v or "").strip() for k, v in raw.items()})
+    return out
+
+
+def _yaml_loader():
+    """PyYAML's ``BaseLoader`` (every scalar a text, no YAML 1.1 implicit types) refusing duplicate keys."""
+    import yaml
+
+    class Loader(yaml.BaseLoader):
+        def construct_mapping(self, node, deep=False):
+            seen: dict = {}
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                if key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"the key {key!r} appears twice (lines {seen[key] + 1} and "
+                        f"{key_node.start_mark.line + 1})", key_node.start_mark)
+                seen[key] = key_node.start_mark.line
+            return super().construct_mapping(node, deep=deep)
+
+    return Loader
 
 
 def _yaml_rows(p: Path, text: str) -> tuple[str, list[dict]]:
@@ -214,7 +255,7 @@ def _yaml_rows(p: Path, text: str) -> tuple[str, list[dict]]:
         raise SetupError(f"{p}: reading limits from YAML needs PyYAML: pip install 'wrprofile[yaml]' (or pyyaml), "
                          "or give the limits as CSV (measure,lower,upper,d_min,d_max,clause)") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=_yaml_loader())  # noqa: S506 - BaseLoader: text only, no objects
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         at = f" at line {where.line + 1}" if where is not None else ""
@@ -225,47 +266,83 @@ def _yaml_rows(p: Path, text: str) -> tuple[str, list[dict]]:
         if unknown or "limits" not in doc:
             raise SetupError(f"{p}: a limits YAML file is a mapping with 'limits:' (a list) and an optional 'name:'; "
                              f"got the keys {sorted(map(str, doc))}")
-        name = str(doc.get("name") or name)
+        if not isinstance(doc.get("name", ""), str):
+            raise SetupError(f"{p}: 'name:' must be one text, got {doc['name']!r}")
+        name = _text(doc.get("name")) or name
         doc = doc["limits"]
-    if doc is None:
+    if doc is None or doc in _EMPTY:
         doc = []
-    if not isinstance(doc, list) or not all(isinstance(e, dict) for e in doc):
-        raise SetupError(f"{p}: 'limits' must be a list of entries such as "
-                         "{measure: Sd, lower: 22, upper: 33, d_min: 840, clause: rule 4.1}")
+    if not isinstance(doc, list):
+        hint = " (is it a CSV? then name it .csv)" if isinstance(doc, str) and "," in doc else ""
+        raise SetupError(f"{p}: the limits must be a list of entries such as "
+                         f"{{measure: Sd, lower: 22, upper: 33, d_min: 840, clause: rule 4.1}}, got "
+                         f"{type(doc).__name__} {str(doc)[:60]!r}{hint}")
     rows = []
     for i, e in enumerate(doc, start=1):
-        bad = set(map(str, e)) - {"measure", "lower", "upper", "d_min", "d_max", "clause"}
+        if not isinstance(e, dict):
+            raise SetupError(f"{p}: entry {i} is {str(e)[:60]!r}, not a mapping such as "
+                             "{measure: Sd, lower: 22, upper: 33}")
+        bad = set(map(str, e)) - set(_LIMIT_KEYS)
         if bad:
-            raise SetupError(f"{p}: entry {i}: unknown key(s) {sorted(bad)} (measure, lower, upper, d_min, d_max, "
-                             "clause)")
-        rows.append({str(k): "" if v is None else v for k, v in e.items()})
+            raise SetupError(f"{p}: entry {i}: unknown key(s) {sorted(bad)} ({', '.join(_LIMIT_KEYS)})")
+        for k, v in e.items():
+            if not isinstance(v, str):
+                raise SetupError(f"{p}: entry {i}: {k} must be one value, got {v!r}")
+        rows.append(dict(e))
     return name, rows
 
 
-def _limit_from_row(p: Path, i: int, r: dict) -> Limit:
-    """One :class:`Limit` from a CSV row or YAML entry ``r`` (numbers or their text; "" for none)."""
+def _limit_from_row(p: Path, where: str, r: dict) -> Limit:
+    """One :class:`Limit` from a CSV row or YAML entry ``r`` (texts; "" for none) at ``where``."""
 
-    def num(key, default):
-        v = r.get(key, "")
-        if isinstance(v, str) and v.strip() == "":
+    def num(key, default, unbounded=None):
+        v = str(r.get(key, "")).strip()
+        if v in _EMPTY:
             return default
-        if isinstance(v, bool):
-            raise SetupError(f"{p}: data row {i}: {key} {v!r} is not a number [mm]")
-        try:
-            x = float(v)
-        except (TypeError, ValueError):
-            raise SetupError(f"{p}: data row {i}: {key} {v!r} is not a number [mm]") from None
+        x = {".inf": math.inf, "+.inf": math.inf, "-.inf": -math.inf}.get(v.lower())
+        if x is None:
+            try:
+                x = float(v)
+            except ValueError:
+                raise SetupError(f"{p}: {where}: {key} {v!r} is not a number [mm]") from None
+        if unbounded is not None and x == unbounded:  # an infinite bound: no bound
+            return default
         if not math.isfinite(x) and not (key == "d_max" and x == math.inf):
-            raise SetupError(f"{p}: data row {i}: {key} {v!r} must be finite")
+            raise SetupError(f"{p}: {where}: {key} {v!r} must be a finite number [mm] (leave it empty for none)")
         return x
 
+    measure = str(r.get("measure", "")).strip()
+    if measure in _EMPTY:
+        raise SetupError(f"{p}: {where} has no measure (one of {', '.join(MEASURES)})")
+    if measure not in MEASURES:
+        near = [m for m in MEASURES if m.lower() == measure.lower()]
+        raise SetupError(f"{p}: {where}: unknown measure {measure!r}; the measures are {', '.join(MEASURES)}"
+                         + (f" (did you mean {near[0]}?)" if near else ""))
     try:
-        return Limit(str(r.get("measure", "")).strip(), num("lower", None), num("upper", None), num("d_min", 0.0),
-                     num("d_max", math.inf), str(r.get("clause") or "").strip() or f"user limits {p.name}", True)
+        return Limit(measure, num("lower", None, -math.inf), num("upper", None, math.inf), num("d_min", 0.0),
+                     num("d_max", math.inf), _text(r.get("clause")) or f"user limits {p.name}", True)
     except SetupError as exc:
         if str(exc).startswith(f"{p}:"):
             raise
-        raise SetupError(f"{p}: data row {i}: {exc}") from None
+        raise SetupError(f"{p}: {where}: {exc}") from None
+
+
+def _text(v) -> str:
+    """A text value, "" for an empty one (YAML's null spellings included)."""
+    t = str(v or "").strip()
+    return "" if t in _EMPTY else t
+
+
+def _refuse_overlaps(p: Path, what: str, limits: list) -> None:
+    """Two limits of one measure whose diameter bands overlap: refused (:meth:`LimitSet.for_diameter`
+    would take the first alone)."""
+    for m in MEASURES:
+        mine = sorted(((lim.d_min, lim.d_max, i) for i, lim in enumerate(limits, start=1) if lim.measure == m))
+        for (a0, a1, ia), (b0, b1, ib) in zip(mine, mine[1:]):
+            if b0 < a1:
+                plural = "entries" if what == "entry" else f"{what}s"
+                raise SetupError(f"{p}: {plural} {min(ia, ib)} and {max(ia, ib)} both bound {m} for wheel diameters "
+                                 f"{b0:g}-{min(a1, b1):g} mm; give each diameter band one {m} limit")
 
 
 def check_measures(values: dict, diameter: float, limits: LimitSet = EN15313) -> dict[str, LimitCheck]:

@@ -52,8 +52,9 @@ def register(sub) -> None:
                         "(0 interpolates)")
     p.add_argument("--limits", metavar="EN15313|FILE.csv|FILE.yaml",
                    help="maintenance limits of Sh, Sd, qR by wheel diameter: EN15313, a CSV "
-                        "(measure,lower,upper[,d_min,d_max,clause]) or a YAML file (a list 'limits:' of entries "
-                        "with those keys); adds pass/fail columns")
+                        "(measure,lower,upper[,d_min,d_max,clause]) or a YAML file (.yaml/.yml, needs PyYAML: "
+                        "an optional 'name:' and a list 'limits:' of entries with those keys); adds pass/fail "
+                        "columns")
     p.add_argument("--conicity-limit", type=float, metavar="TANGE",
                    help="largest admissible equivalent conicity at the reference amplitude (e.g. 0.4)")
     p.add_argument("-o", "--output", metavar="OUT.csv|OUT.parquet", help="write the table (CSV or Parquet)")
