@@ -1270,7 +1270,10 @@ def with_contact_engine(options: FleetOptions, scheduler: str | None = None) -> 
     from wrprofile import _engine
 
     options = replace(options, contact_engine=options.contact_engine or _engine.chosen())
-    if not scheduler or scheduler == "dask":
+    # "auto" goes to the workers unresolved, so only an explicit "numba" is checked here: importing
+    # numba in this process for nothing would cost the run's start-up about 0.1 s (workers that fork
+    # from it would inherit the import, spawned Dask workers import it again anyway)
+    if (not scheduler or scheduler == "dask") and options.contact_engine != "auto":
         _engine.resolve(options.contact_engine)
     return options
 
