@@ -330,6 +330,34 @@ def test_resume_with_other_options_is_refused(synth, tmp_path):
     assert len(df) == 3 and json.loads((tmp_path / "f.csv.json").read_text())["run"]["resumed"] == 2
 
 
+def test_resume_of_a_table_of_another_version_names_the_columns(synth, tmp_path):
+    out = tmp_path / "f.csv"
+    fleet_table(synth[:1], ["60E1"], options=FAST, output=out)
+    old = read_table(out).drop(columns=["measured_at"])  # the previous version's columns
+    old.to_csv(out, index=False)
+    (tmp_path / "f.csv.json").unlink()
+    with pytest.raises(batch.SetupError, match="other columns \\(without measured_at: written by another version"):
+        fleet_table(synth[:2], ["60E1"], options=FAST, output=out, resume=True)
+
+
+def test_a_signal_inside_a_compiled_kernel_stops_the_run(synth, monkeypatch):
+    # a SIGINT landing in a numba kernel comes out as SystemError caused by the interruption: it must
+    # stop the run (exit 130 in the CLI), not become an error row of the pair
+    def interrupted(*a, **k):
+        try:
+            raise batch.FleetInterrupted(2)
+        except batch.FleetInterrupted as exc:
+            raise SystemError("CPUDispatcher(...) returned a result with an exception set") from exc
+
+    monkeypatch.setattr(batch, "_analyse_pair", interrupted)
+    task = next(batch.iter_tasks(iter_pairs([str(synth[0])], ["60E1"])))
+    with pytest.raises(batch.FleetInterrupted):
+        batch.analyse_task(task, FAST)
+    monkeypatch.setattr(batch, "_analyse_pair", lambda *a, **k: (_ for _ in ()).throw(SystemError("plain")))
+    (row,) = batch.analyse_task(task, FAST)  # any other SystemError is the pair's error, as before
+    assert row["status"] == "error" and row["error_type"] == "internal SystemError"
+
+
 @pytest.mark.slow
 def test_acceptance_generated_gauge_noise_wheels_and_two_corrupt_files_on_two_rails(tmp_path, capsys):
     # the acceptance run, smaller: N generated MiniProf wheels with gauge noise 0.01 mm in both

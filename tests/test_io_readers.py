@@ -346,9 +346,11 @@ def test_measurement_date_is_read_day_first():
     assert measured_at("26/08/2014") == "2014-08-26"
     assert measured_at("8.7.2015", "9:05") == "2015-07-08T09:05:00"
     assert measured_at("2015-07-08", "10:01") == "2015-07-08T10:01:00"
-    for bad in ("07/13/2015", "31/06/2015", "2015", "", None, "08/07/15"):
+    assert measured_at("08/07/2015 10:01:22") == measured_at("2015-07-08T10:01:22") == "2015-07-08T10:01:22"
+    for bad in ("07/13/2015", "31/06/2015", "2015", "", None, "08/07/15", "08/07.2015", "٠٨/٠٧/٢٠١٥"):
         assert measured_at(bad) is None
-    assert measured_at("08/07/2015", "25:00") is None
+    for bad_time in ("25:00", "10:01:22 PM", "10.01.22", "bad", "10:61"):  # the date kept, without a time
+        assert measured_at("08/07/2015", bad_time) == "2015-07-08"
 
 
 def test_a_date_that_is_not_one_is_left_out_with_a_warning(tmp_path, shared_data):
@@ -360,3 +362,38 @@ def test_a_date_that_is_not_one_is_left_out_with_a_warning(tmp_path, shared_data
     assert p.provenance.fact("measured_at") is None and p.provenance.fact("stock") == "Talent"
     warn = [s for s in p.provenance.steps if s.startswith("warning: header Date=")]
     assert len(warn) == 1 and "'07/13/2015'" in warn[0] and "dd/mm/yyyy" in warn[0]
+    f.write_text(text.replace("Time=10:01:22", "Time=10:01:22 PM"), encoding="latin-1")
+    p = read_profile(f)
+    assert p.provenance.fact("measured_at") == "2015-07-08"
+    assert any(s.startswith("warning: header Time='10:01:22 PM' is not hh:mm[:ss]") for s in p.provenance.steps)
+
+
+def test_files_written_by_older_wrprofile_carry_no_measurement_date(tmp_path, shared_data):
+    # wrprofile before MeasuredAt= stamped the time of writing as Date/Time: not a measurement date
+    text = (shared_data / "contact" / "left-wheel-v1-pre-dry.whl").read_text(encoding="latin-1")
+    f = tmp_path / "old.whl"
+    f.write_text(text.replace("ProgramName=MiniProf for Windows", "ProgramName=wrprofile"), encoding="latin-1")
+    p = read_profile(f)
+    assert p.provenance.fact("measured_at") is None and p.provenance.fact("stock") == "Talent"
+    assert any("the time of writing, not of a measurement" in s for s in p.provenance.steps)
+
+
+def test_the_parts_of_a_multi_part_file_carry_its_date(shared_data):
+    parts = read_profiles(shared_data / "contact" / "SNX00500.mpt")
+    assert [p.provenance.fact("measured_at")[:10] for p in parts] == ["2022-09-18"] * 2
+
+
+def test_a_fact_with_a_line_break_cannot_add_lines_to_a_written_file(tmp_path, shared_data):
+    from dataclasses import replace
+
+    from wrprofile.io import write_profile
+
+    w = read_profile(shared_data / "contact" / "left-wheel-v1-pre-dry.whl")
+    bad = (("stock", "x\n1.0 2.0"), ("wheel_id", "y\nDate=01/01/2000"), ("vehicle", "z\n! side: right\n# side: right"),
+           ("measured_at", "2015-07-08T10:01:22"))
+    w = replace(w, provenance=replace(w.provenance, facts=bad, steps=w.provenance.steps + ("a\nb",)))
+    for ext in (".whl", ".prw", ".wheel", ".csv"):
+        back = read_profile(write_profile(w, tmp_path / f"w{ext}"))
+        assert back.n_points == w.n_points and back.side == "left", ext
+        assert back.provenance.fact("measured_at") == "2015-07-08T10:01:22", ext
+        assert back.provenance.fact("stock") == "x 1.0 2.0", ext

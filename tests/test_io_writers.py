@@ -232,7 +232,9 @@ def test_header_facts_survive_every_writer(tmp_path, shared_data, ext):
     assert facts["measured_at"] == "2015-07-08T10:01:22" and facts["stock"] == "Talent"
     assert facts["wheel_diameter_mm"] == "719.1924"
     back = read_profile(write_profile(w, tmp_path / f"lw{ext}"))
-    assert dict(back.provenance.facts) == facts
+    got = dict(back.provenance.facts)
+    assert got.pop("side", "L") == "L"  # only MiniProf has a key for it; the others write the profile's side
+    assert got == {k: v for k, v in facts.items() if k != "side"} and back.side == "left"
     # a profile without facts writes none (a standard wheel: no measurement date invented)
     s = read_profile(write_profile(standard_profile("S1002"), tmp_path / f"s{ext}"))
     assert s.provenance.fact("measured_at") is None and s.provenance.fact("stock") is None

@@ -448,6 +448,18 @@ def analyse_task(task: Task, options: FleetOptions = FleetOptions()) -> list[dic
         return _analyse_task(task, options)
 
 
+def _interruption(exc: BaseException) -> BaseException | None:
+    """The SIGINT/SIGTERM (:class:`FleetInterrupted`) behind ``exc``, if any: a signal that lands while
+    a compiled kernel runs comes out as ``SystemError(... returned a result with an exception set)``
+    with the interruption as its cause, and must stop the run, not become an error row."""
+    seen = 0
+    while exc is not None and seen < 20:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        exc, seen = exc.__cause__ or exc.__context__, seen + 1
+    return None
+
+
 def _analyse_task(task: Task, options: FleetOptions) -> list[dict]:
     import warnings
 
@@ -463,6 +475,8 @@ def _analyse_task(task: Task, options: FleetOptions) -> list[dict]:
                     warnings.warn(step, stacklevel=2)
             measures = _wheel_measures(wheel)
         except Exception as exc:  # noqa: BLE001 - becomes the rows' error
+            if (stop := _interruption(exc)) is not None:
+                raise stop from None
             wheel_exc = exc
     wheel_notes = [" ".join(str(w.message).split()) for w in caught]
     for pr in task.pairs:
@@ -477,6 +491,8 @@ def _analyse_task(task: Task, options: FleetOptions) -> list[dict]:
                 try:
                     _analyse_pair(row, wheel, measures, pr, options)
                 except Exception as exc:  # noqa: BLE001
+                    if (stop := _interruption(exc)) is not None:
+                        raise stop from None
                     _error_update(row, exc)
         notes = list(dict.fromkeys(wheel_notes + [" ".join(str(w.message).split()) for w in caught]))
         row["notes"] = "; ".join(notes) if notes else None
@@ -738,8 +754,12 @@ def _read_journal_keys(path: Path):
         if header is None:
             return
         if tuple(header) != COLUMNS:
-            raise SetupError(f"{path}: --resume needs a fleet table of this version (columns {', '.join(COLUMNS[:4])}, "
-                             "...); this file has other columns - give another -o or drop --resume")
+            missing = [c for c in COLUMNS if c not in header]
+            extra = [c for c in header if c not in COLUMNS]
+            what = "; ".join(filter(None, [f"without {', '.join(missing)}" if missing else "",
+                                           f"with {', '.join(extra)} besides" if extra else ""])) or "in another order"
+            raise SetupError(f"{path}: --resume needs a fleet table of this version; this file has other columns "
+                             f"({what}: written by another version of wrprofile?) - give another -o or drop --resume")
         idx = [COLUMNS.index(c) for c in KEY_COLUMNS]
         s = COLUMNS.index("status")
         for cells in reader:

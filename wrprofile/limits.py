@@ -31,8 +31,8 @@ from pathlib import Path
 from wrprofile.errors import SetupError
 
 __all__ = ["Limit", "LimitSet", "LimitCheck", "EN15313", "LIMIT_SETS", "limit_set", "read_limits",
-           "check_measures", "plausibility_flags", "YAML_SUFFIXES", "CONICITY_PLAUSIBLE_MAX", "FLANGE_CONTACT_PLAUSIBLE_MIN",
-           "MEASURES"]
+           "check_measures", "plausibility_flags", "YAML_SUFFIXES", "CONICITY_PLAUSIBLE_MAX",
+           "FLANGE_CONTACT_PLAUSIBLE_MIN", "MEASURES"]
 
 #: The wheel measures a limit may bound (keys of :func:`check_measures`' ``values``).
 MEASURES = ("Sh", "Sd", "qR")

@@ -111,8 +111,9 @@ class Provenance:
         pairs: ``wheel_diameter_mm`` (the wheel diameter at the taping line, which sets
         r0 of that wheel in a wheelset, :func:`wrprofile.assembly.r0_from_header`),
         ``stock``, ``vehicle``, ``axle``, ``wheel_id``, ``side`` (identifiers, as written),
-        ``measured_at`` (date and time of the measurement, ISO 8601).  The MiniProf and CSV
-        writers write them back, so they survive a round trip.
+        ``measured_at`` (date and time of the measurement, ISO 8601).  Every writer writes
+        them back (MiniProf under its keys, the CSV sidecar, SIMPACK and KPF as ``fact``
+        comment lines), so they survive a round trip.
     """
 
     source: str = ""

@@ -18,9 +18,10 @@ import numpy as np
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
 
-__all__ = ["fact_notes", "fact_from_note", "RawProfile", "read_text", "read_text_and_encoding", "parse_rows", "numeric_block", "head_lines",
+__all__ = ["RawProfile", "read_text", "read_text_and_encoding", "parse_rows", "numeric_block", "head_lines",
            "split_numbers", "split_numbers_comment", "decimal_comma_rows", "NUMBER_SPLIT", "MAX_FILE_BYTES",
-           "smoothing_text", "parse_smoothing"]
+           "smoothing_text", "parse_smoothing", "one_line", "fact_notes", "fact_name_ok", "fact_from_note",
+           "check_facts"]
 
 #: Separators between numbers in a data row: commas, semicolons, blanks, tabs.
 NUMBER_SPLIT = re.compile(r"[,;\s]+")
@@ -353,16 +354,50 @@ def parse_smoothing(text: str, where: str):
     return v
 
 
+def one_line(text) -> str:
+    """``text`` on one line: every line break (``str.splitlines``' separators) a blank, so that a
+    value written into a header or comment line cannot add lines to the file."""
+    return " ".join(str(text).splitlines())
+
+
 def fact_notes(profile) -> list[str]:
     """``fact NAME: VALUE`` texts of the profile's header facts, for the comment lines of formats
-    without keys for them (SIMPACK ``!``, KPF ``#``); :func:`fact_from_note` reads them back."""
-    return [f"fact {k}: {v}".replace("\n", " ") for k, v in profile.provenance.facts]
+    without keys for them (SIMPACK ``!``, KPF ``#``); :func:`fact_from_note` reads them back.
+    ``side`` is left out: the profile's own side is written (the header's could be stale)."""
+    return [f"fact {one_line(k)}: {one_line(v)}" for k, v in profile.provenance.facts
+            if k != "side" and fact_name_ok(k)]
+
+
+def fact_name_ok(name: str) -> bool:
+    """Whether ``name`` can be written as a fact comment and read back (letters, digits, ``_``)."""
+    return bool(name) and name.replace("_", "").isalnum() and name.isascii()
 
 
 def fact_from_note(key: str, value: str) -> tuple[str, str] | None:
     """``(name, value)`` of a ``fact NAME: VALUE`` comment (``key`` is the text before the colon), else None."""
     head, _, name = key.strip().partition(" ")
     name = name.strip()
-    if head.lower() != "fact" or not name or not name.replace("_", "").isalnum() or not value.strip():
+    if head.lower() != "fact" or not fact_name_ok(name) or not value.strip():
         return None
     return name, value.strip()
+
+
+def check_facts(facts: dict, where: str) -> tuple[dict, list[str]]:
+    """Header facts as kept: values on one line, ``measured_at`` an ISO 8601 date or date and time
+    (one that is not is left out with a ``warning:`` step, the fleet table sorts by it)."""
+    from datetime import datetime
+
+    out, steps = {}, []
+    for k, v in facts.items():
+        k, v = one_line(k).strip(), one_line(v).strip()
+        if not k or not v:
+            continue
+        if k == "measured_at":
+            try:
+                datetime.fromisoformat(v)
+            except ValueError:
+                steps.append(f"warning: {where}: measured_at {v!r} is not an ISO 8601 date (YYYY-MM-DD[THH:MM:SS]): "
+                             "left out")
+                continue
+        out[k] = v
+    return out, steps

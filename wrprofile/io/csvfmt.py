@@ -340,8 +340,9 @@ def csv_sidecar(profile: Profile) -> dict:
         meta["file"] = prov.file
     if prov.format:
         meta["format"] = prov.format
-    if prov.facts:  # what the source's header said about the measured object (read back as facts)
-        meta["facts"] = dict(prov.facts)
+    facts = {k: v for k, v in prov.facts if k != "side"}  # the profile's own side is written above
+    if facts:  # what the source's header said about the measured object (read back as facts)
+        meta["facts"] = facts
     meta["steps"] = [st.replace("\n", " ") for st in prov.steps]
     meta["generator"] = f"{_GENERATOR} {__version__}"
     return meta

@@ -11,8 +11,10 @@ plain columns.
 
 Writing (:func:`format_kpf`): ``Y = -y``, ``Z = z`` in order of increasing ``Y`` (the
 manual's example starts at the field side of a wheel), ``#`` comment header, 10 decimals.
-Two comment lines carry what KPF has no field for, and are read back: ``# side: left|right``
-and ``# smoothing: auto|gcv|VALUE`` (``0.0`` for an interpolated or analytic profile).
+Comment lines carry what KPF has no field for, and are read back: ``# side: left|right``,
+``# smoothing: auto|gcv|VALUE`` (``0.0`` for an interpolated or analytic profile) and one
+``# fact NAME: VALUE`` per header fact of the profile (identifiers, wheel diameter,
+``measured_at``; :attr:`wrprofile.profile.Provenance.facts`).
 The lateral origin is the canonical one (taping line / head centre line as aligned), not
 GENSYS's ADJUST_ZERO position.
 """
@@ -23,8 +25,8 @@ from pathlib import Path
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, parse_rows,
-                               parse_smoothing, smoothing_text)
+from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, one_line,
+                               parse_rows, parse_smoothing, smoothing_text)
 from wrprofile.profile import Profile
 
 __all__ = ["parse_kpf_text", "format_kpf"]
@@ -107,14 +109,14 @@ def format_kpf(profile: Profile, file_name: str) -> str:
     """KPF text of a canonical profile: ``Y = -y``, ``Z = z``, increasing ``Y``."""
     what = "wheel: origin at the nominal running circle" if profile.kind == "wheel" else "rail: origin as aligned"
     head = [
-        f"# {file_name}: {profile.name} written by wrprofile (GENSYS KPF, {what})",
+        one_line(f"# {file_name}: {profile.name} written by wrprofile (GENSYS KPF, {what})"),
         "# Y positive towards the track centre, Z positive downwards, mm",
-        f"# source: {profile.provenance.source}".replace("\n", " "),
+        one_line(f"# source: {profile.provenance.source}"),
         f"# side: {profile.side}",
         f"# smoothing: {smoothing_text(profile)}",
     ]
     head += [f"# {t}" for t in fact_notes(profile)]
-    head += [f"# step: {s}" for s in profile.provenance.steps]
+    head += [f"# step: {one_line(s)}" for s in profile.provenance.steps]
     Y, Z = -profile.y[::-1], profile.z[::-1]
     rows = [f"{a:.10f} {b:.10f}" for a, b in zip(Y, Z)]
     return "\n".join(head + rows) + "\n"

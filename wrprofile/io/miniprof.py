@@ -53,17 +53,17 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import (RawProfile, head_lines, numeric_block, parse_smoothing, smoothing_text, split_numbers,
-                               split_numbers_comment)
+from wrprofile.io._raw import (RawProfile, head_lines, numeric_block, one_line, parse_smoothing, smoothing_text,
+                               split_numbers, split_numbers_comment)
 from wrprofile.profile import Profile
 
-__all__ = ["parse_miniprof_text", "format_miniprof", "looks_like_miniprof"]
+__all__ = ["parse_miniprof_text", "format_miniprof", "looks_like_miniprof", "measured_at"]
 
 _WHEEL_KEYS = {"sd", "sh", "qr", "wheeldiametertaperline", "diameterflange", "diametertaperline", "wheeladjustpoint",
                "wheelid"}
 _RAIL_KEYS = {"rail", "w1", "w2", "w3", "crownradius", "crownr", "railangle", "railaligntype", "railgaugepoint", "gauge"}
 _KNOWN_KEYS = {"columndef", "xypoints", "programname", "programver", "mptypeno", "mpserno", "filename", "xoffset",
-               "yoffset", "refpoint1", "chars", "date", "time"}
+               "yoffset", "refpoint1", "chars", "date", "time", "measuredat"}
 
 
 #: The last text :func:`looks_like_miniprof` looked at and its answer: the format detection and then the
@@ -145,9 +145,9 @@ _ID_KEYS = {"stock": "stock", "carno": "vehicle", "car number": "vehicle", "axle
             "wheelid": "wheel_id", "wheel id": "wheel_id", "side": "side"}
 
 
-_DATE_FORMS = ((re.compile(r"(\d{1,2})[/.](\d{1,2})[/.](\d{4})"), (3, 2, 1)),  # dd/mm/yyyy, dd.mm.yyyy
-               (re.compile(r"(\d{4})-(\d{1,2})-(\d{1,2})"), (1, 2, 3)))  # yyyy-mm-dd (ISO 8601)
-_TIME_FORM = re.compile(r"(\d{1,2}):(\d{2})(?::(\d{2}))?")
+_DATE_FORMS = ((re.compile(r"(\d{1,2})([/.])(\d{1,2})\2(\d{4})", re.ASCII), (4, 3, 1)),  # dd/mm/yyyy, dd.mm.yyyy
+               (re.compile(r"(\d{4})(-)(\d{1,2})-(\d{1,2})", re.ASCII), (1, 3, 4)))  # yyyy-mm-dd (ISO 8601)
+_TIME_FORM = re.compile(r"(\d{1,2}):(\d{2})(?::(\d{2}))?", re.ASCII)
 
 
 def measured_at(date: str | None, time_: str | None = None) -> str | None:
@@ -155,10 +155,15 @@ def measured_at(date: str | None, time_: str | None = None) -> str | None:
 
     MiniProf for Windows writes its dates day first, ``dd/mm/yyyy`` (its calibration date
     ``MPCalDate=26/08/2014`` shows the order), so ``08/07/2015`` is 8 July 2015; ISO dates
-    ``yyyy-mm-dd`` are read as well.  A date that is not a calendar date in that order
-    (``07/13/2015``) is None: the caller says so, it does not guess another order.
+    ``yyyy-mm-dd`` are read as well, and a time may also follow the date in the same field
+    (``08/07/2015 10:01:22``).  A date that is not a calendar date in that order
+    (``07/13/2015``) is None: the caller says so, it does not guess another order.  A time
+    that is not ``hh:mm[:ss]`` on a 24-hour clock is left out (:func:`_time_of`).
     """
     d = (date or "").strip()
+    inner = None
+    if " " in d or "T" in d:  # the time in the date field
+        d, _, inner = d.replace("T", " ").partition(" ")
     for rx, order in _DATE_FORMS:
         m = rx.fullmatch(d)
         if m:
@@ -166,13 +171,47 @@ def measured_at(date: str | None, time_: str | None = None) -> str | None:
             break
     else:
         return None
-    t = _TIME_FORM.fullmatch((time_ or "").strip())
     try:
-        if t:
-            return datetime(y, mo, da, int(t.group(1)), int(t.group(2)), int(t.group(3) or 0)).isoformat()
-        return datetime(y, mo, da).date().isoformat()
-    except ValueError:  # month 13, 31 June, hour 25 ...
+        day = datetime(y, mo, da)
+    except ValueError:  # month 13, 31 June ...
         return None
+    t = _time_of(inner if inner else time_)
+    return day.date().isoformat() if t is None else day.replace(hour=t[0], minute=t[1], second=t[2]).isoformat()
+
+
+def _time_of(text: str | None) -> tuple[int, int, int] | None:
+    """``(h, m, s)`` of ``hh:mm[:ss]`` (24-hour clock), else None."""
+    t = _TIME_FORM.fullmatch((text or "").strip())
+    if not t:
+        return None
+    h, m, sec = int(t.group(1)), int(t.group(2)), int(t.group(3) or 0)
+    return (h, m, sec) if h < 24 and m < 60 and sec < 60 else None
+
+
+def _date_fact(meta: dict, steps: list) -> dict:
+    """``{"measured_at": ISO}`` from the header, or {} (with a step saying why)."""
+    mark = str(meta.get("MeasuredAt") or "").strip()
+    if mark:  # written by wrprofile: the measurement's date as ISO 8601 (check_facts checks it)
+        return {"measured_at": mark}
+    date, time_ = str(meta.get("Date") or "").strip(), str(meta.get("Time") or "").strip()
+    if str(meta.get("ProgramName") or "").strip().lower() == "wrprofile":
+        if date:  # wrprofile before MeasuredAt= stamped the time of writing as Date/Time
+            steps.append(f"header Date={date} of a file written by wrprofile without MeasuredAt=: the time of "
+                         "writing, not of a measurement; no measurement date")
+        return {}
+    if not date:
+        if time_:
+            steps.append(f"header Time={time_} without a Date: no measurement date")
+        return {}
+    when = measured_at(date, time_ or None)
+    if when is None:
+        steps.append(f"warning: header Date={date!r} is not a date in MiniProf's order dd/mm/yyyy (or yyyy-mm-dd): "
+                     "the measurement date is left out")
+        return {}
+    if time_ and "T" not in when:
+        steps.append(f"warning: header Time={time_!r} is not hh:mm[:ss] on a 24-hour clock: the measurement date "
+                     f"{when} is kept without a time")
+    return {"measured_at": when}
 
 
 def _facts(meta: dict, path: Path) -> tuple[dict, list[str]]:
@@ -184,14 +223,7 @@ def _facts(meta: dict, path: Path) -> tuple[dict, list[str]]:
         v = str(v).strip()
         if name and v and name not in facts:
             facts[name] = v
-    date, time_ = meta.get("Date"), meta.get("Time")
-    if date not in (None, ""):
-        when = measured_at(str(date), None if time_ is None else str(time_))
-        if when is not None:
-            facts["measured_at"] = when
-        else:
-            steps.append(f"warning: header Date={date!r}" + (f" Time={time_!r}" if time_ else "") + " is not a "
-                         "date in MiniProf's order dd/mm/yyyy (or yyyy-mm-dd): the measurement date is left out")
+    facts.update(_date_fact(meta, steps))
     d = meta.get("DiameterTaperline")
     if d not in (None, ""):
         try:
@@ -496,7 +528,10 @@ def _parse_mpt(text: str, path: Path) -> list[RawProfile]:
             steps.append(f"MPDC={info['MPDC']} but {len(mpd)} CAD lines found")
         steps.insert(0, first)
         meta = {"FileInfo": file_info, **info, "part": n, "parts": len(parts)}
+        facts, fsteps = _facts({**file_info, **info}, path)  # the part's keys before the file's
+        steps += fsteps
         base = _base(path, layout, steps, meta)
+        base["facts"] = facts
         base["kind"] = _kind_from_keys(info) + base["kind"]
         raw = RawProfile(name=f"{path.stem} part {n}", u=data[:, 0], v=data[:, 1], **base)
         out.append(raw)
@@ -517,19 +552,24 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
         x, yv = profile.y + 70.0, profile.z
     else:
         x, yv = -profile.y, -profile.z
-    comment = (profile.provenance.source or profile.name).replace("\n", " ")
+    comment = one_line(profile.provenance.source or profile.name)
     head = [
-        f"FileName={file_name}",
+        f"FileName={one_line(file_name)}",
         "ProgramName=wrprofile",
         f"ProgramVer={__version__}",
     ]
-    if stamp is not None:
-        head.append(f"Date={stamp:%d/%m/%Y}")
-        if "T" in when:  # a measurement date without a time gets none
+    if stamp is not None:  # MiniProf's Date/Time for other programs, MeasuredAt= (ISO) for the reader
+        head.append(f"Date={stamp.day:02d}/{stamp.month:02d}/{stamp.year:04d}")
+        if len(when) > 10:  # a measurement date without a time gets none
             head.append(f"Time={stamp:%H:%M:%S}")
+        head.append(f"MeasuredAt={stamp.isoformat()}")
     head += [f"Comment={comment}", f"Side={'L' if profile.side == 'left' else 'R'}"]
-    # the header facts the reader takes, written back under their MiniProf keys (nothing is lost in a round trip)
-    head += [f"{key}={prov.fact(name)}" for name, key in _FACT_KEYS_OUT if prov.fact(name)]
+    # the identifiers and the diameter under their MiniProf keys (text values with MiniProf's leading %,
+    # which the reader drops); other facts have no MiniProf key and are not written
+    for name, key in _FACT_KEYS_OUT:
+        v = prov.fact(name)
+        if v:
+            head.append(f"{key}={'' if name == 'wheel_diameter_mm' else '%'}{one_line(v).strip()}")
     head += [
         "Xoffset=0.0000",
         "Yoffset=0.0000",

@@ -58,7 +58,7 @@ from wrprofile.convention import (
     resolve_units,
 )
 from wrprofile.errors import ProfileError, ProfileFormatError, ProfileKindError, WrProfileWarning
-from wrprofile.io._raw import RawProfile, read_text_and_encoding
+from wrprofile.io._raw import RawProfile, check_facts, read_text_and_encoding
 from wrprofile.io.csvfmt import parse_csv_text
 from wrprofile.io.kpf import parse_kpf_text
 from wrprofile.io.miniprof import looks_like_miniprof, parse_miniprof_text
@@ -260,7 +260,9 @@ def build_profile(
         smoothing = raw.smoothing
         what = "generalised cross-validation" if smoothing == "gcv" else f"lam = {smoothing:g}"
         steps.append(f"smoothing: {what} ({raw.smoothing_reason or 'from the file'}; pass smoothing= to override)")
-    facts = tuple((str(k), str(v)) for k, v in raw.facts.items() if str(v).strip())
+    kept, fsteps = check_facts(raw.facts, "header facts")
+    steps += fsteps
+    facts = tuple(kept.items())
     if facts:
         steps.append("header facts kept in the provenance: " + ", ".join(f"{k} = {v}" for k, v in facts))
     prov = Provenance(source=raw.source or raw.layout, file=raw.file, format=raw.format, steps=tuple(steps),

@@ -26,9 +26,11 @@ choice of :class:`wrprofile.profile.Profile` instead).
 
 Writing (:func:`format_simpack`): canonical points, all options neutral,
 ``units.len.f = 1000``; ``approx.smooth = 0`` for interpolated (analytic) profiles, left
-out for smoothed ones so that reading the file back smooths it the same way.  Two comment
-lines carry what SIMPACK has no key for, and are read back: ``! side: left|right`` and,
-for a fixed ``lam`` or ``gcv``, ``! smoothing: VALUE`` (``approx.smooth = 0`` wins).
+out for smoothed ones so that reading the file back smooths it the same way.  Comment lines
+carry what SIMPACK has no key for, and are read back: ``! side: left|right``, for a fixed
+``lam`` or ``gcv`` ``! smoothing: VALUE`` (``approx.smooth = 0`` wins), and one
+``! fact NAME: VALUE`` per header fact of the profile (identifiers, wheel diameter,
+``measured_at``; :attr:`wrprofile.profile.Provenance.facts`).
 """
 
 from __future__ import annotations
@@ -41,8 +43,8 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, parse_rows,
-                               parse_smoothing, smoothing_text)
+from wrprofile.io._raw import (RawProfile, fact_from_note, fact_notes, head_lines, numeric_block, one_line,
+                               parse_rows, parse_smoothing, smoothing_text)
 from wrprofile.profile import Profile
 
 __all__ = ["parse_simpack_text", "format_simpack", "apply_spline_options", "looks_like_simpack"]
@@ -293,16 +295,16 @@ def format_simpack(profile: Profile, file_name: str) -> str:
     """SIMPACK text of a canonical profile (options neutral, ``units.len.f = 1000``)."""
     typ = 1 if profile.kind == "wheel" else 0
     interpolated = profile.analytic or profile.smoothing == 0
-    comment = f"{profile.name}: {profile.provenance.source}".replace("'", "`").replace("\n", " ")
+    comment = one_line(f"{profile.name}: {profile.provenance.source}").replace("'", "`")
     lines = [
         "! SIMPACK rail-wheel profile written by wrprofile (canonical frame: +y field side, +z down, mm)",
-        f"! File Name : {file_name}",
+        f"! File Name : {one_line(file_name)}",
     ]
     lines += [f"! side: {profile.side}"]
     lines += [f"! {t}" for t in fact_notes(profile)]
     if not interpolated and profile.smoothing is not None:
         lines += [f"! smoothing: {smoothing_text(profile)}"]
-    lines += [f"! step: {s}" for s in profile.provenance.steps]
+    lines += [f"! step: {one_line(s)}" for s in profile.provenance.steps]
     lines += [
         "header.begin",
         "  version = 1",
