@@ -330,6 +330,25 @@ def test_resume_with_other_options_is_refused(synth, tmp_path):
     assert len(df) == 3 and json.loads((tmp_path / "f.csv.json").read_text())["run"]["resumed"] == 2
 
 
+def test_a_resumed_run_summarises_the_whole_table(synth, tmp_path, capsys):
+    lim = tmp_path / "lim.csv"
+    lim.write_text("measure,lower,upper\nSd,31.0,33.5\n")
+    out = tmp_path / "f.csv"
+    args = ["fleet", *map(str, synth), *FAST_ARGS, "--limits", str(lim), "-o", str(out), "--jobs", "1"]
+    assert main(args) == 0
+    first = capsys.readouterr().out.splitlines()
+    assert main(args + ["--resume"]) == 0  # nothing left to do: every row comes from the table
+    again = capsys.readouterr().out.splitlines()
+    summary = [ln for ln in first if ln.startswith(f"{len(synth)} pair(s)")][0]
+    assert "over a limit" in summary
+    resumed = [ln for ln in again if ln.startswith(f"{len(synth)} pair(s)")][0]
+    assert f"({len(synth)} from the earlier run)" in resumed
+    # the counts and the listed pairs are the uninterrupted run's
+    counts = lambda ln: ln.split(":", 1)[1].split(";")[0]  # noqa: E731
+    assert counts(resumed) == counts(summary)
+    assert [ln for ln in again if ln.startswith("  ")] == [ln for ln in first if ln.startswith("  ")]
+
+
 def test_resume_of_a_table_of_another_version_names_the_columns(synth, tmp_path):
     out = tmp_path / "f.csv"
     fleet_table(synth[:1], ["60E1"], options=FAST, output=out)

@@ -738,6 +738,20 @@ def check_output(path) -> str:
     return fmt
 
 
+#: The columns a resumed row gives the run's summary (:meth:`FleetSummary.add`).
+_SUMMARY_COLUMNS = ("file", "rail", "rail_file", "status", "flags", "sh_within_limits", "sd_within_limits",
+                    "qr_within_limits", "conicity_within_limit", "limits_pass")
+
+
+def _summary_value(col: str, cell: str):
+    """A journal cell as :meth:`FleetSummary.add` reads it (text, a bool, or None when empty)."""
+    if cell == "":
+        return None
+    if col in _BOOL_COLUMNS:
+        return cell == "True"
+    return _unescape_cell(cell)
+
+
 def _read_journal_keys(path: Path):
     """Yield the key tuples of a journal's rows; drops a trailing partial line (truncates the file)."""
     with open(path, "rb+") as fh:
@@ -761,12 +775,13 @@ def _read_journal_keys(path: Path):
             raise SetupError(f"{path}: --resume needs a fleet table of this version; this file has other columns "
                              f"({what}: written by another version of wrprofile?) - give another -o or drop --resume")
         idx = [COLUMNS.index(c) for c in KEY_COLUMNS]
-        s = COLUMNS.index("status")
+        summary_cols = [(COLUMNS.index(c), c) for c in _SUMMARY_COLUMNS]
         for cells in reader:
             if len(cells) != len(COLUMNS):
                 raise SetupError(f"{path}: a row with {len(cells)} cells instead of {len(COLUMNS)}: not a fleet "
                                  "table written by wrprofile; give another -o or drop --resume")
-            yield tuple(_unescape_cell(cells[i]) for i in idx), cells[s]
+            row = {c: _summary_value(c, cells[i]) for i, c in summary_cols}
+            yield tuple(_unescape_cell(cells[i]) for i in idx), row
 
 
 class TableSink:
@@ -854,7 +869,8 @@ class TableSink:
         atomic_write_text(self.journal, "".join(parts))
 
     def done_keys(self):
-        """Keys and status of the rows already in the table (resume), in order."""
+        """Keys and the summary's columns (:data:`_SUMMARY_COLUMNS`) of the rows already in the table
+        (resume), in order."""
         return _read_journal_keys(self.journal)
 
     def append(self, rows) -> None:
@@ -1313,7 +1329,7 @@ def _contact_engine_said(engine: str, scheduler) -> str:
 def _skip_done(pairs, sink: TableSink, summary: FleetSummary):
     """The pairs after those already in the sink's table (checked one by one against it)."""
     done = 0
-    for key, status in sink.done_keys():
+    for key, row in sink.done_keys():
         pr = next(pairs, None)
         if pr is None or pr.key() != key:
             got = "no more pairs" if pr is None else ", ".join(pr.key()[:2])
@@ -1321,8 +1337,7 @@ def _skip_done(pairs, sink: TableSink, summary: FleetSummary):
                              f"but this run's pair {done + 1} is {got}: not the same inputs; drop --resume to "
                              "start again")
         done += 1
-        summary.done += 1
-        summary.failed += status != "ok"
+        summary.add(row)  # the summary is the whole table's: its errors, flags and pairs over a limit
     return pairs, done
 
 
