@@ -349,6 +349,43 @@ def test_a_resumed_run_summarises_the_whole_table(synth, tmp_path, capsys):
     assert [ln for ln in again if ln.startswith("  ")] == [ln for ln in first if ln.startswith("  ")]
 
 
+def test_resume_of_a_finished_parquet_table_checks_the_options(synth, tmp_path):
+    pytest.importorskip("pyarrow")
+    out = tmp_path / "f.parquet"
+    fleet_table(synth[:2], ["60E1"], options=FAST, output=out)
+    with pytest.raises(batch.SetupError, match="other options.*shifts_mm"):
+        fleet_table(synth[:2], ["60E1"], options=FleetOptions(shifts=(-5.0, 5.0, 0.5), smoothing=0), output=out,
+                    resume=True)
+    df = fleet_table(synth[:3], ["60E1"], options=FAST, output=out, resume=True)
+    assert len(df) == 3
+
+
+def test_an_interruption_while_reading_a_rail_is_not_remembered(synth, monkeypatch):
+    from wrprofile import io as wio
+
+    real = wio.load_profile
+    calls = []
+
+    def interrupted_once(spec, **kw):
+        calls.append(spec)
+        if spec == "54E1" and calls.count("54E1") == 1:
+            try:
+                raise batch.FleetInterrupted(2)
+            except batch.FleetInterrupted as exc:
+                raise SystemError("returned a result with an exception set") from exc
+        return real(spec, **kw)
+
+    monkeypatch.setattr(wio, "load_profile", interrupted_once)
+    batch._RAIL_CACHE.clear()
+    task = next(batch.iter_tasks(iter_pairs([str(synth[0])], ["54E1"])))
+    with pytest.raises(batch.FleetInterrupted):
+        batch.analyse_task(task, FAST)
+    (row,) = batch.analyse_task(task, FAST)  # the next run reads the rail again
+    assert row["status"] == "ok", row["error"]
+    assert calls.count("54E1") == 2
+    batch._RAIL_CACHE.clear()
+
+
 def test_resume_of_a_table_of_another_version_names_the_columns(synth, tmp_path):
     out = tmp_path / "f.csv"
     fleet_table(synth[:1], ["60E1"], options=FAST, output=out)

@@ -243,7 +243,7 @@ def test_full_disk_keeps_the_committed_rows(tmp_path, monkeypatch):
     assert out.stat().st_size == size and read_table(out).file.tolist() == ["a.whl"]
 
 
-@pytest.mark.parametrize("name", ["=HYPERLINK(1).whl", "+cmd.whl", "-2+3.whl", "@SUM(1).whl"])
+@pytest.mark.parametrize("name", ["=HYPERLINK(1).whl", "+cmd.whl", "-2+3.whl", "@SUM(1).whl", "'=x.whl"])
 def test_formula_cells_from_file_names_are_escaped(wheels, tmp_path, name, capsys, monkeypatch):
     import csv
 
@@ -253,9 +253,10 @@ def test_formula_cells_from_file_names_are_escaped(wheels, tmp_path, name, capsy
     assert main(["fleet", *FAST, "-o", "f.csv", "--jobs", "1", "--", name]) == 0
     with open(tmp_path / "f.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert rows[0]["file"] == "'" + name and rows[0]["status"] == "ok"
+    assert rows[0]["file"] == "'" + name and rows[0]["status"] == "ok"  # ('=x.whl: ''=x.whl)
     for row in rows:
         for col in batch.TEXT_COLUMNS:
             assert not row[col].startswith(("=", "+", "@")), (col, row[col])
     assert read_table(tmp_path / "f.csv").file.tolist() == [name]  # unescaped on reading back
     assert escape_cell("=1+1") == "'=1+1" and escape_cell("S1002") == "S1002"
+    assert main(["fleet", *FAST, "-o", "f.csv", "--jobs", "1", "--resume", "--", name]) == 0  # the same key

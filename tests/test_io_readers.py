@@ -378,6 +378,15 @@ def test_files_written_by_older_wrprofile_carry_no_measurement_date(tmp_path, sh
     assert any("the time of writing, not of a measurement" in s for s in p.provenance.steps)
 
 
+def test_a_measured_at_key_that_is_not_iso_falls_back_to_date_and_time(tmp_path, shared_data):
+    text = (shared_data / "contact" / "left-wheel-v1-pre-dry.whl").read_text(encoding="latin-1")
+    f = tmp_path / "m.whl"
+    f.write_text(text.replace("Time=10:01:22", "Time=10:01:22\nMeasuredAt=09/07/2015"), encoding="latin-1")
+    p = read_profile(f)
+    assert p.provenance.fact("measured_at") == "2015-07-08T10:01:22"
+    assert any("MeasuredAt='09/07/2015' is not an ISO 8601 date" in s for s in p.provenance.steps)
+
+
 def test_the_parts_of_a_multi_part_file_carry_its_date(shared_data):
     parts = read_profiles(shared_data / "contact" / "SNX00500.mpt")
     assert [p.provenance.fact("measured_at")[:10] for p in parts] == ["2022-09-18"] * 2

@@ -235,6 +235,13 @@ def test_header_facts_survive_every_writer(tmp_path, shared_data, ext):
     got = dict(back.provenance.facts)
     assert got.pop("side", "L") == "L"  # only MiniProf has a key for it; the others write the profile's side
     assert got == {k: v for k, v in facts.items() if k != "side"} and back.side == "left"
+    # a date without a time stays one (no midnight added), and other ISO spellings come back as one
+    from dataclasses import replace
+
+    for given, kept in (("2015-07-08", "2015-07-08"), ("20150708", "2015-07-08"),
+                        ("2015-07-08 10:01", "2015-07-08T10:01:00")):
+        d = replace(w, provenance=replace(w.provenance, facts=(("measured_at", given),)))
+        assert read_profile(write_profile(d, tmp_path / f"d{ext}")).provenance.fact("measured_at") == kept, given
     # a profile without facts writes none (a standard wheel: no measurement date invented)
     s = read_profile(write_profile(standard_profile("S1002"), tmp_path / f"s{ext}"))
     assert s.provenance.fact("measured_at") is None and s.provenance.fact("stock") is None

@@ -387,6 +387,8 @@ def _rail(spec, smoothing):
         try:
             _RAIL_CACHE[key] = load_profile(spec, kind="rail", **opts)
         except Exception as exc:  # noqa: BLE001 - remembered: every pair on it gets the same error row
+            if (stop := _interruption(exc)) is not None:  # a signal, not the rail's fault: not remembered
+                raise stop from None
             _RAIL_CACHE[key] = exc
         if len(_RAIL_CACHE) > 256:
             _RAIL_CACHE.pop(next(iter(_RAIL_CACHE)))
@@ -673,11 +675,13 @@ def escape_cell(text: str) -> str:
     """
     if text and text.startswith(_FORMULA_START) and not _NUMBER_LIST.fullmatch(text):
         return "'" + text
+    if text.startswith("'") and text[1:].lstrip("'").startswith(_FORMULA_START):
+        return "'" + text  # ''=x: so that unescaping gives '=x back, not =x
     return text
 
 
 def _unescape_cell(text: str) -> str:
-    return text[1:] if text.startswith("'") and text[1:2] and text[1:].startswith(_FORMULA_START) else text
+    return text[1:] if text.startswith("'") and text[1:].lstrip("'").startswith(_FORMULA_START) else text
 
 
 def _cell(col: str, v) -> str:
@@ -753,7 +757,8 @@ def _summary_value(col: str, cell: str):
 
 
 def _read_journal_keys(path: Path):
-    """Yield the key tuples of a journal's rows; drops a trailing partial line (truncates the file)."""
+    """Yield ``(key tuple, {summary column: value})`` for each of a journal's rows (:data:`_SUMMARY_COLUMNS`);
+    drops a trailing partial line (truncates the file)."""
     with open(path, "rb+") as fh:
         data_end = fh.seek(0, 2)
         if data_end:
@@ -862,11 +867,19 @@ class TableSink:
 
         from wrprofile._atomic import atomic_write_text
 
+        from wrprofile.tables import read_metadata, write_sidecar
+
         pf = pq.ParquetFile(self.path)
         parts = [format_rows([], header=True)]
         for batch in pf.iter_batches(batch_size=10_000):
             parts.append(format_rows(batch.to_pylist()))
         atomic_write_text(self.journal, "".join(parts))
+        try:  # the finished table's metadata becomes the journal's sidecar: --resume compares its options
+            meta = read_metadata(self.path)
+        except (OSError, ValueError):
+            meta = {}
+        if meta:
+            write_sidecar(self.journal, meta)
 
     def done_keys(self):
         """Keys and the summary's columns (:data:`_SUMMARY_COLUMNS`) of the rows already in the table

@@ -21,7 +21,7 @@ from wrprofile.errors import ProfileFormatError
 __all__ = ["RawProfile", "read_text", "read_text_and_encoding", "parse_rows", "numeric_block", "head_lines",
            "split_numbers", "split_numbers_comment", "decimal_comma_rows", "NUMBER_SPLIT", "MAX_FILE_BYTES",
            "smoothing_text", "parse_smoothing", "one_line", "fact_notes", "fact_name_ok", "fact_from_note",
-           "check_facts"]
+           "check_facts", "iso_moment"]
 
 #: Separators between numbers in a data row: commas, semicolons, blanks, tabs.
 NUMBER_SPLIT = re.compile(r"[,;\s]+")
@@ -382,6 +382,21 @@ def fact_from_note(key: str, value: str) -> tuple[str, str] | None:
     return name, value.strip()
 
 
+def iso_moment(text: str) -> str | None:
+    """``text`` (any ISO 8601 form Python reads) as ``YYYY-MM-DD`` or ``YYYY-MM-DDTHH:MM:SS[±hh:mm]``,
+    one spelling per moment so that a table sorts by it; None when it is not one."""
+    from datetime import datetime
+
+    t = str(text).strip()
+    try:
+        dt = datetime.fromisoformat(t)
+    except ValueError:
+        return None
+    if not any(c in t for c in "T :") or (len(t) <= 10 and "-" in t):  # a date alone (2015-07-08, 20150708)
+        return dt.date().isoformat()
+    return dt.isoformat()
+
+
 def check_facts(facts: dict, where: str) -> tuple[dict, list[str]]:
     """Header facts as kept: values on one line, ``measured_at`` an ISO 8601 date or date and time
     (one that is not is left out with a ``warning:`` step, the fleet table sorts by it)."""
@@ -393,11 +408,11 @@ def check_facts(facts: dict, where: str) -> tuple[dict, list[str]]:
         if not k or not v:
             continue
         if k == "measured_at":
-            try:
-                datetime.fromisoformat(v)
-            except ValueError:
+            iso = iso_moment(v)
+            if iso is None:
                 steps.append(f"warning: {where}: measured_at {v!r} is not an ISO 8601 date (YYYY-MM-DD[THH:MM:SS]): "
                              "left out")
                 continue
+            v = iso
         out[k] = v
     return out, steps

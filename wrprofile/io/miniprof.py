@@ -53,8 +53,8 @@ import numpy as np
 
 from wrprofile.convention import Hint
 from wrprofile.errors import ProfileFormatError
-from wrprofile.io._raw import (RawProfile, head_lines, numeric_block, one_line, parse_smoothing, smoothing_text,
-                               split_numbers, split_numbers_comment)
+from wrprofile.io._raw import (RawProfile, head_lines, iso_moment, numeric_block, one_line, parse_smoothing,
+                               smoothing_text, split_numbers, split_numbers_comment)
 from wrprofile.profile import Profile
 
 __all__ = ["parse_miniprof_text", "format_miniprof", "looks_like_miniprof", "measured_at"]
@@ -191,10 +191,14 @@ def _time_of(text: str | None) -> tuple[int, int, int] | None:
 def _date_fact(meta: dict, steps: list) -> dict:
     """``{"measured_at": ISO}`` from the header, or {} (with a step saying why)."""
     mark = str(meta.get("MeasuredAt") or "").strip()
-    if mark:  # written by wrprofile: the measurement's date as ISO 8601 (check_facts checks it)
-        return {"measured_at": mark}
+    if mark:  # written by wrprofile: the measurement's date as ISO 8601
+        iso = iso_moment(mark)
+        if iso is not None:
+            return {"measured_at": iso}
+        steps.append(f"warning: header MeasuredAt={mark!r} is not an ISO 8601 date: not used"
+                     + ("; Date/Time read instead" if meta.get("Date") else ""))
     date, time_ = str(meta.get("Date") or "").strip(), str(meta.get("Time") or "").strip()
-    if str(meta.get("ProgramName") or "").strip().lower() == "wrprofile":
+    if str(meta.get("ProgramName") or "").strip().lower() == "wrprofile" and not mark:
         if date:  # wrprofile before MeasuredAt= stamped the time of writing as Date/Time
             steps.append(f"header Date={date} of a file written by wrprofile without MeasuredAt=: the time of "
                          "writing, not of a measurement; no measurement date")
@@ -562,7 +566,7 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
         head.append(f"Date={stamp.day:02d}/{stamp.month:02d}/{stamp.year:04d}")
         if len(when) > 10:  # a measurement date without a time gets none
             head.append(f"Time={stamp:%H:%M:%S}")
-        head.append(f"MeasuredAt={stamp.isoformat()}")
+        head.append(f"MeasuredAt={stamp.isoformat() if len(when) > 10 else stamp.date().isoformat()}")
     head += [f"Comment={comment}", f"Side={'L' if profile.side == 'left' else 'R'}"]
     # the identifiers and the diameter under their MiniProf keys (text values with MiniProf's leading %,
     # which the reader drops); other facts have no MiniProf key and are not written
