@@ -91,7 +91,7 @@ def add_engine_argument(group, default: str = "numpy") -> None:
 
     group.add_argument("--contact-engine", choices=ENGINES, default=None, metavar="{" + ",".join(ENGINES) + "}",
                        help=f"how the contact search runs: numpy, or compiled by numba (wrprofile[fast]; "
-                            f"about 0.5-1 s to start, 3-6x faster per pair); auto = numba where installed "
+                            f"about 0.4-0.7 s to start, the contact search 3-6x faster); auto = numba where installed "
                             f"(default {default}, or WRPROFILE_CONTACT_ENGINE)")
 
 

@@ -26,7 +26,7 @@ def register(sub) -> None:
                     "that cannot be read or analysed becomes an error row. The table (-o, CSV or Parquet by "
                     "extension) is appended in chunks, so an interrupted run keeps its finished pairs and --resume "
                     "finishes it. Exit status 0 (1 with --strict when a pair failed), 2 for bad options, 130 on "
-                    "Ctrl-C. See docs/fleet.md.",
+                    "Ctrl-C (SIGINT), 143 on SIGTERM. See docs/fleet.md.",
     )
     p.add_argument("files", nargs="*", metavar="WHEEL", help="wheel profile files, directories or glob patterns")
     p.add_argument("--rails", nargs="+", metavar="R", default=None,
