@@ -240,9 +240,14 @@ def test_a_fleet_takes_the_engine_in_force_and_refuses_one_that_cannot_run(tmp_p
         fleet_table(wheels, ["60E1"], options=options, output=tmp_path / "a.csv")
     assert read_metadata(tmp_path / "a.csv")["run"]["contact_engine"] == "numpy (asked: numpy)"
     monkeypatch.setattr(_engine, "have_numba", lambda: False)
-    with pytest.raises(SetupError, match=r"needs numba"):
+    monkeypatch.delenv("WRPROFILE_CONTACT_ENGINE", raising=False)
+    with pytest.raises(SetupError, match=r"needs numba") as exc:
         fleet_table(wheels, ["60E1"], options=FleetOptions(contact_engine="numba"), output=tmp_path / "b.csv")
     assert not (tmp_path / "b.csv").exists()  # refused before any work
+    assert "WRPROFILE_CONTACT_ENGINE" not in str(exc.value)
+    monkeypatch.setenv("WRPROFILE_CONTACT_ENGINE", "numba")  # the fix names the variable that chose numba
+    with pytest.raises(SetupError, match=r"needs numba.*set WRPROFILE_CONTACT_ENGINE=auto"):
+        fleet_table(wheels, ["60E1"], options=FleetOptions(), output=tmp_path / "b.csv")
 
 
 @needs_numba

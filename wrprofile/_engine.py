@@ -91,17 +91,20 @@ def resolve(name=None) -> str:
     key = chosen() if name is None else check(name)
     if key == "numpy":
         return key
+    # where the choice came from, so that the fix names what to change
+    env = (os.environ.get("WRPROFILE_CONTACT_ENGINE") or "").strip().lower()
+    source = "use --contact-engine numpy" + (
+        " or set WRPROFILE_CONTACT_ENGINE=auto (it says numba here)" if env == "numba" else "")
     if not have_numba():
         if key == "numba":
-            raise SetupError("the numba contact engine needs numba: pip install 'wrprofile[fast]' "
-                             "(or use --contact-engine numpy)")
+            raise SetupError(f"the numba contact engine needs numba: pip install 'wrprofile[fast]' (or {source})")
         return "numpy"
     problem = _kernels_problem()
     if problem is None:
         return "numba"
     if key == "numba":
         raise SetupError(f"the numba contact engine does not load here ({type(problem).__name__}: {problem}); "
-                         "use --contact-engine numpy, or set NUMBA_CACHE_DIR to a writable folder")
+                         f"{source}, or set NUMBA_CACHE_DIR to a writable folder")
     return "numpy"  # auto: a numba that does not import is as good as none
 
 
