@@ -1198,7 +1198,11 @@ def _run_dask(tasks, options: FleetOptions, scheduler: str, workers: int, emit, 
 # ============================================================================ a run
 @dataclass
 class FleetSummary:
-    """Counts of a run and the pairs that break a limit (the first ``MAX_LISTED``)."""
+    """Counts of a run and the pairs that break a limit (the first ``MAX_LISTED``).
+
+    With ``--resume`` the counts and ``listed`` include the rows of the earlier run; those rows
+    hold only the summary's columns (:data:`_SUMMARY_COLUMNS`), read back from the table.
+    """
 
     total: int = 0
     done: int = 0
