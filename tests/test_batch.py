@@ -101,6 +101,7 @@ from pathlib import Path  # noqa: E402
 
 from wrprofile import batch  # noqa: E402
 from wrprofile.batch import Pair, fleet_table, iter_pairs, read_table, run_fleet  # noqa: E402
+from wrprofile.tables import read_metadata  # noqa: E402
 from wrprofile.synthetic import Wear, wear_family, worn_wheel, write_fleet  # noqa: E402
 
 FAST = FleetOptions(shifts=(-6.0, 6.0, 0.5), smoothing=0)
@@ -320,14 +321,16 @@ def test_fleet_csv_is_plain_with_its_setup_in_a_sidecar(synth, tmp_path):
     assert not (tmp_path / "f.parquet.partial.csv").exists() and not (tmp_path / "f.parquet.partial.csv.json").exists()
 
 
-def test_resume_with_other_options_is_refused(synth, tmp_path):
-    out = tmp_path / "f.csv"
+@pytest.mark.parametrize("name", ["f.csv", "f.parquet"])
+def test_resume_with_other_options_is_refused(synth, tmp_path, name):
+    # a finished Parquet table too (its journal is rebuilt from the file, with the file's metadata)
+    out = tmp_path / name
     fleet_table(synth[:2], ["60E1"], options=FAST, output=out)
     with pytest.raises(batch.SetupError, match="other options.*shifts_mm"):
         fleet_table(synth[:3], ["60E1"], options=FleetOptions(shifts=(-5.0, 5.0, 0.5), smoothing=0), output=out,
                     resume=True)
     df = fleet_table(synth[:3], ["60E1"], options=FAST, output=out, resume=True)
-    assert len(df) == 3 and json.loads((tmp_path / "f.csv.json").read_text())["run"]["resumed"] == 2
+    assert len(df) == 3 and read_metadata(out)["run"]["resumed"] == 2
 
 
 def test_a_resumed_run_summarises_the_whole_table(synth, tmp_path, capsys):
@@ -347,17 +350,6 @@ def test_a_resumed_run_summarises_the_whole_table(synth, tmp_path, capsys):
     counts = lambda ln: ln.split(":", 1)[1].split(";")[0]  # noqa: E731
     assert counts(resumed) == counts(summary)
     assert [ln for ln in again if ln.startswith("  ")] == [ln for ln in first if ln.startswith("  ")]
-
-
-def test_resume_of_a_finished_parquet_table_checks_the_options(synth, tmp_path):
-    pytest.importorskip("pyarrow")
-    out = tmp_path / "f.parquet"
-    fleet_table(synth[:2], ["60E1"], options=FAST, output=out)
-    with pytest.raises(batch.SetupError, match="other options.*shifts_mm"):
-        fleet_table(synth[:2], ["60E1"], options=FleetOptions(shifts=(-5.0, 5.0, 0.5), smoothing=0), output=out,
-                    resume=True)
-    df = fleet_table(synth[:3], ["60E1"], options=FAST, output=out, resume=True)
-    assert len(df) == 3
 
 
 def test_an_interruption_while_reading_a_rail_is_not_remembered(synth, monkeypatch):

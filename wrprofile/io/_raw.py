@@ -400,8 +400,6 @@ def iso_moment(text: str) -> str | None:
 def check_facts(facts: dict, where: str) -> tuple[dict, list[str]]:
     """Header facts as kept: values on one line, ``measured_at`` an ISO 8601 date or date and time
     (one that is not is left out with a ``warning:`` step, the fleet table sorts by it)."""
-    from datetime import datetime
-
     out, steps = {}, []
     for k, v in facts.items():
         k, v = one_line(k).strip(), one_line(v).strip()
