@@ -455,7 +455,7 @@ def _interruption(exc: BaseException) -> BaseException | None:
     a compiled kernel runs comes out as ``SystemError(... returned a result with an exception set)``
     with the interruption as its cause, and must stop the run, not become an error row."""
     seen = 0
-    while exc is not None and seen < 20:
+    while exc is not None and seen < 20:  # a bound on the chain (a cycle of causes cannot loop)
         if isinstance(exc, KeyboardInterrupt):
             return exc
         exc, seen = exc.__cause__ or exc.__context__, seen + 1
@@ -600,10 +600,9 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
                 row[col] = checks[meas].ok
                 # a measure the set bounds at no diameter is no check; one it bounds, but not at this
                 # wheel's diameter, leaves the verdict open (None)
-                if any(lim.measure == meas for lim in options.limits.limits):
+                if options.limits.bounds(meas):
                     verdicts.append(checks[meas].ok)
-            row["limits"] = options.limits.name + ("" if all(lim.confirmed for lim in options.limits.limits)
-                                                   else " (values unconfirmed)")
+            row["limits"] = options.limits.name + ("" if options.limits.confirmed else " (values unconfirmed)")
         if options.conicity_limit is not None:
             t = row["tan_gamma_e_reference"]
             row["conicity_within_limit"] = None if t is None else bool(t <= options.conicity_limit)
@@ -616,8 +615,7 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
 
 def analyse_wheel(path, options: FleetOptions = FleetOptions()) -> dict:
     """One fleet row for the wheel profile in ``path`` on ``options.rail`` (never raises for bad input)."""
-    return analyse_task(Task(0, (Pair(str(path) if isinstance(path, os.PathLike) else path, options.rail),)),
-                        options)[0]
+    return analyse_task(Task(0, (Pair(path, options.rail),)), options)[0]  # Pair takes a Path as its name
 
 
 # ============================================================================ output
@@ -653,10 +651,9 @@ def _limits_said(limits) -> str | None:
     """The limit set of a run, for the table's metadata: its name and whether its values are confirmed."""
     if limits is None:
         return None
-    confirmed = all(lim.confirmed for lim in limits.limits)
     clauses = sorted({lim.clause for lim in limits.limits})
     return (f"{limits.name}: " + "; ".join(clauses)
-            + ("" if confirmed else " - values unconfirmed (docs/fleet.md, 'Limits')"))
+            + ("" if limits.confirmed else " - values unconfirmed (docs/fleet.md, 'Limits')"))
 
 
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
@@ -866,7 +863,6 @@ class TableSink:
         import pyarrow.parquet as pq
 
         from wrprofile._atomic import atomic_write_text
-
         from wrprofile.tables import read_metadata, write_sidecar
 
         pf = pq.ParquetFile(self.path)

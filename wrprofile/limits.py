@@ -116,6 +116,15 @@ class LimitSet:
     name: str
     limits: tuple[Limit, ...]
 
+    @property
+    def confirmed(self) -> bool:
+        """Whether every value of the set is confirmed against its source."""
+        return all(lim.confirmed for lim in self.limits)
+
+    def bounds(self, measure: str) -> bool:
+        """Whether the set bounds ``measure`` at some wheel diameter (else checking it is no check)."""
+        return any(lim.measure == measure for lim in self.limits)
+
     def for_diameter(self, measure: str, diameter: float) -> Limit | None:
         """The limit of ``measure`` for a wheel of ``diameter`` [mm], or None."""
         for lim in self.limits:

@@ -385,16 +385,15 @@ def fact_from_note(key: str, value: str) -> tuple[str, str] | None:
 def iso_moment(text: str) -> str | None:
     """``text`` (any ISO 8601 form Python reads) as ``YYYY-MM-DD`` or ``YYYY-MM-DDTHH:MM:SS[±hh:mm]``,
     one spelling per moment so that a table sorts by it; None when it is not one."""
-    from datetime import datetime
+    from datetime import date, datetime
 
     t = str(text).strip()
-    try:
-        dt = datetime.fromisoformat(t)
-    except ValueError:
-        return None
-    if not any(c in t for c in "T :") or (len(t) <= 10 and "-" in t):  # a date alone (2015-07-08, 20150708)
-        return dt.date().isoformat()
-    return dt.isoformat()
+    for kind in (date, datetime):  # a date alone (2015-07-08, 20150708) stays a date
+        try:
+            return kind.fromisoformat(t).isoformat()
+        except ValueError:
+            pass
+    return None
 
 
 def check_facts(facts: dict, where: str) -> tuple[dict, list[str]]:

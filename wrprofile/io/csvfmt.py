@@ -113,8 +113,8 @@ def parse_csv_text(text: str, path: Path) -> RawProfile:
             if key == "steps":
                 header["step"] = [str(v) for v in value or ()]
             elif key == "facts":  # the header facts of the profile's source (identifiers, diameter, date)
-                if isinstance(value, dict):
-                    facts = {str(k): str(v) for k, v in value.items() if v is not None and str(v).strip()}
+                if isinstance(value, dict):  # (checked and cleaned with every reader's: _raw.check_facts)
+                    facts = {str(k): str(v) for k, v in value.items() if v is not None}
             elif key not in ("table", "wrprofile_version", "columns") and value is not None:
                 header[key] = [str(value).lower() if isinstance(value, bool) else str(value)]
     names: list[str] | None = None

@@ -137,9 +137,10 @@ def _base(path: Path, layout: str, steps: list[str], meta: dict) -> dict:
     )
 
 
-#: Fact names -> the MiniProf keyword-layout keys :func:`format_miniprof` writes them under.
-_FACT_KEYS_OUT = (("stock", "Stock"), ("vehicle", "CarNo"), ("axle", "AxleNo"), ("wheel_id", "WheelID"),
-                  ("wheel_diameter_mm", "DiameterTaperline"))
+#: Fact names -> the MiniProf keyword-layout keys :func:`format_miniprof` writes them under, and the
+#: value's prefix (MiniProf for Windows marks text values with ``%``, which the reader drops).
+_FACT_KEYS_OUT = (("stock", "Stock", "%"), ("vehicle", "CarNo", "%"), ("axle", "AxleNo", "%"),
+                  ("wheel_id", "WheelID", "%"), ("wheel_diameter_mm", "DiameterTaperline", ""))
 #: Header keys of the identifiers -> fact names (keyword layout and old layout labels).
 _ID_KEYS = {"stock": "stock", "carno": "vehicle", "car number": "vehicle", "axleno": "axle", "axle number": "axle",
             "wheelid": "wheel_id", "wheel id": "wheel_id", "side": "side"}
@@ -547,11 +548,7 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
     from wrprofile import __version__
 
     prov = profile.provenance
-    when = prov.fact("measured_at")  # Date/Time: the measurement's; none for a profile never measured
-    try:
-        stamp = datetime.fromisoformat(when) if when else None
-    except ValueError:
-        stamp = None
+    when = iso_moment(prov.fact("measured_at") or "")  # the measurement's; none for a profile never measured
     if profile.kind == "wheel":
         x, yv = profile.y + 70.0, profile.z
     else:
@@ -562,18 +559,18 @@ def format_miniprof(profile: Profile, file_name: str) -> str:
         "ProgramName=wrprofile",
         f"ProgramVer={__version__}",
     ]
-    if stamp is not None:  # MiniProf's Date/Time for other programs, MeasuredAt= (ISO) for the reader
+    if when is not None:  # MiniProf's Date/Time for other programs, MeasuredAt= (ISO) for the reader
+        stamp = datetime.fromisoformat(when)
         head.append(f"Date={stamp.day:02d}/{stamp.month:02d}/{stamp.year:04d}")
-        if len(when) > 10:  # a measurement date without a time gets none
+        if "T" in when:  # a measurement date without a time gets none
             head.append(f"Time={stamp:%H:%M:%S}")
-        head.append(f"MeasuredAt={stamp.isoformat() if len(when) > 10 else stamp.date().isoformat()}")
+        head.append(f"MeasuredAt={when}")
     head += [f"Comment={comment}", f"Side={'L' if profile.side == 'left' else 'R'}"]
-    # the identifiers and the diameter under their MiniProf keys (text values with MiniProf's leading %,
-    # which the reader drops); other facts have no MiniProf key and are not written
-    for name, key in _FACT_KEYS_OUT:
+    # the identifiers and the diameter under their MiniProf keys; other facts have no MiniProf key
+    for name, key, mark in _FACT_KEYS_OUT:
         v = prov.fact(name)
         if v:
-            head.append(f"{key}={'' if name == 'wheel_diameter_mm' else '%'}{one_line(v).strip()}")
+            head.append(f"{key}={mark}{one_line(v).strip()}")
     head += [
         "Xoffset=0.0000",
         "Yoffset=0.0000",
