@@ -117,13 +117,17 @@ def baseline_module(rev: str):
         spec.loader.exec_module(mod)
         return mod
 
-    kernels = None
-    if new._engine.resolve("auto") == "numba":
-        kernels = load("wrprofile/_kernels.py", f"_kernels_{rev}")
     name = f"_kernels_{rev}"
-    return load("wrprofile/contact.py", f"_contact_{rev}",
-                (lambda t: t.replace("from wrprofile import _kernels", f"import {name} as _kernels"))
-                if kernels is not None else (lambda t: t))
+    if new._engine.resolve("auto") != "numba" or load("wrprofile/_kernels.py", name) is None:
+        return load("wrprofile/contact.py", f"_contact_{rev}")
+
+    def own_kernels(text):  # the revision's contact code on the revision's kernels, or no baseline at all
+        if "from wrprofile import _kernels" not in text:
+            raise SystemExit(f"--baseline {rev}: its contact.py does not import wrprofile._kernels as this script "
+                             "expects; cannot pair it with its own kernels")
+        return text.replace("from wrprofile import _kernels", f"import {name} as _kernels")
+
+    return load("wrprofile/contact.py", f"_contact_{rev}", own_kernels)
 
 
 def process_times(repeat: int) -> dict:

@@ -75,6 +75,15 @@ def use(name, default=None):
             _CHOSEN.reset(token)
 
 
+def _how_to_choose_numpy(name) -> str:
+    """The fix for a refused numba engine, naming what chose it: the environment variable only when
+    neither an argument (a fleet passes the engine in force by name) nor :func:`use` did."""
+    env = (os.environ.get("WRPROFILE_CONTACT_ENGINE") or "").strip().lower()
+    if env == "numba" and _CHOSEN.get() is None and name in (None, "numba"):
+        return "set WRPROFILE_CONTACT_ENGINE=auto or numpy (it says numba here), or use --contact-engine numpy"
+    return "use --contact-engine numpy"
+
+
 def resolve(name=None) -> str:
     """``"numpy"`` or ``"numba"``: the engine that runs.
 
@@ -91,20 +100,17 @@ def resolve(name=None) -> str:
     key = chosen() if name is None else check(name)
     if key == "numpy":
         return key
-    # where the choice came from, so that the fix names what to change
-    env = (os.environ.get("WRPROFILE_CONTACT_ENGINE") or "").strip().lower()
-    source = "use --contact-engine numpy" + (
-        " or set WRPROFILE_CONTACT_ENGINE=auto (it says numba here)" if env == "numba" else "")
     if not have_numba():
         if key == "numba":
-            raise SetupError(f"the numba contact engine needs numba: pip install 'wrprofile[fast]' (or {source})")
+            raise SetupError(f"the numba contact engine needs numba: pip install 'wrprofile[fast]' "
+                             f"(or {_how_to_choose_numpy(name)})")
         return "numpy"
     problem = _kernels_problem()
     if problem is None:
         return "numba"
     if key == "numba":
         raise SetupError(f"the numba contact engine does not load here ({type(problem).__name__}: {problem}); "
-                         f"{source}, or set NUMBA_CACHE_DIR to a writable folder")
+                         f"{_how_to_choose_numpy(name)}, or set NUMBA_CACHE_DIR to a writable folder")
     return "numpy"  # auto: a numba that does not import is as good as none
 
 

@@ -547,10 +547,7 @@ def _analyse_pair(row: dict, wheel, m, pair: Pair, options: FleetOptions) -> Non
     if decision.warning:
         warnings.warn(decision.warning, stacklevel=2)
     kwargs["rail_left_inclined"] = kwargs["rail_right_inclined"] = decision.inclined
-    # the wheel's cubic pieces before the setup copies it to both sides: the copies share them
-    # (computed after the copy, each side would convert the splines again, ~1 ms)
-    wheel._pp  # noqa: B018 - a cached property, computed here for both sides
-    setup = Setup.from_profiles(wheel, rail, **kwargs)
+    setup = Setup.from_profiles(wheel, rail, **kwargs)  # both sides share the wheel's cubic pieces (Profile._pp)
     row.update(r0_mm=setup.r0, rail_position="inclined (not rotated)" if decision.inclined else "upright")
     # the limits' diameter band: the header's diameter, else twice the r0 used
     row["wheel_diameter_mm"] = 2.0 * header_r0 if header_r0 else 2.0 * setup.r0

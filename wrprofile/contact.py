@@ -1527,8 +1527,7 @@ def _lowest_equilibrium(sides, y, phi, sl, sr, tolerance):
     cur = phi[suspect]
     move = has & ((cur < lo - 1e-9) | (cur > hi + 1e-9))
     # the current root is kept unless the other one is clearly lower (beyond the coarse error)
-    g_cur = np.minimum(sl.delta[suspect], sr.delta[suspect])
-    move &= gcb > g_cur + 2 * COARSE_MARGIN
+    move &= gcb > thr[suspect]
     if not move.any():
         return phi, sl, sr
     rows = suspect[move]
@@ -2195,8 +2194,9 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
         limit = JUMP_NOISE_FACTOR * noise if min_jump_step is None else float(min_jump_step)
         if limit > 0 and abs(j.delta_r_after - j.delta_r_before) <= limit:
             continue
+        barrier = JUMP_BARRIER_FACTOR * noise
         if (min_jump_step is None and noise > 0 and setup is not None and not j.also
-                and _noise_barrier(setup, j, y, phi, rails, JUMP_BARRIER_FACTOR * noise) <= JUMP_BARRIER_FACTOR * noise):
+                and _noise_barrier(setup, j, y, phi, rails, barrier) <= barrier):
             continue
         out.append(j)
     return tuple(out)
@@ -2208,6 +2208,11 @@ def _drop_noise_jumps(jumps, sides, min_jump_step, *, setup=None, y=None, phi=No
 #: through 800 points: σ̂ sqrt(p / m)), and the rise is the largest of many differences of three
 #: such values, about 2.5 of their standard deviations (``docs/measured.md`` §3).
 JUMP_BARRIER_FACTOR = 0.5
+
+
+#: The noise check's first pass takes every this-many-th of its points: 0.1 mm of wheel at their
+#: 0.01 mm spacing (:func:`_noise_barrier`; the decision is the full evaluation's).
+_BARRIER_STRIDE = 10
 
 
 def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | None = None) -> float:
@@ -2253,28 +2258,24 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | N
     def points(k):
         return sign * (setup.wheel_origin_offset + u[k]), setup.r0_of(side) + wheel.z_at(u[k])
 
-    def gap(ph, Y, Z):
-        c, s = math.cos(ph), math.sin(ph)
+    def gap(c, s, Y, Z):  # at roll cos/sin (c, s); scalars or arrays, the same operations either way
         return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
 
     def rise(g):
         return float(np.max(g) - 0.5 * (g[0] + g[-1])) if np.isfinite(g).all() else math.inf
 
-    # the points evaluated first: every tenth and the last where only the limit matters, else all
+    # the points evaluated first: every _BARRIER_STRIDE-th and the last where only the limit matters, else all
     first = np.arange(u.size)
-    if limit is not None and u.size > 40:
-        first = np.arange(0, u.size, 10)
+    if limit is not None:
+        first = np.arange(0, u.size, _BARRIER_STRIDE)
         if first[-1] != u.size - 1:
             first = np.append(first, u.size - 1)
     Yk, Zk = points(first)
     (Ya, Yb), (Za, Zb) = Yk[[0, -1]], Zk[[0, -1]]  # the two contact points
 
-    def end_gap(Y, Z, c, s):  # gap() at one point, in scalars (the same operations, so the same value)
-        return np.interp(sign * (j.y + Y * c - Z * s), lat, zt, left=np.inf, right=np.inf) - (Y * s + Z * c)
-
-    def ends(ph):  # the gap at the two contact points only (the same values as the full gap's ends)
+    def ends(ph):  # the gap at the two contact points only, in scalars (the full gap's end values)
         c, s = math.cos(ph), math.sin(ph)
-        ga, gb = end_gap(Ya, Za, c, s), end_gap(Yb, Zb, c, s)
+        ga, gb = gap(c, s, Ya, Za), gap(c, s, Yb, Zb)
         return float(ga - gb) if math.isfinite(ga) and math.isfinite(gb) else math.nan
 
     phi = np.asarray(phi, dtype=float)
@@ -2288,9 +2289,10 @@ def _noise_barrier(setup, j, y, phi, rails: dict | None = None, limit: float | N
             break
     if root is None:
         return math.inf
-    r = rise(gap(root, Yk, Zk))
+    c, s = math.cos(root), math.sin(root)
+    r = rise(gap(c, s, Yk, Zk))
     if first.size < u.size and r <= limit:  # the subset does not decide: all the points
-        r = rise(gap(root, *points(np.arange(u.size))))
+        r = rise(gap(c, s, *points(np.arange(u.size))))
     return r
 
 

@@ -591,7 +591,8 @@ class Profile(Display):
 CURVATURE_WINDOW = 4.0
 
 
-#: Points of the curvature window's parabola fit (``_window_curvature``, ``_kernels.window_curvature``).
+#: Points of the curvature window's parabola fit (``_window_curvature``, ``_kernels.window_curvature``):
+#: one every 0.1 mm over the 4 mm ``CURVATURE_WINDOW``, ends included.
 WINDOW_POINTS = 41
 
 
